@@ -1,0 +1,122 @@
+//! The rectangular box a search grid covers, with optional periodicity.
+
+use crate::NeighbourError;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// An axis-aligned box `[min, max]` in metres, optionally periodic along x
+/// and/or y.
+///
+/// Along a periodic axis the period is `max − min`; distances use the
+/// minimum-image convention ([`GridBox::min_image`]) and positions may be
+/// wrapped back into the box with [`GridBox::wrap`]. Along a non-periodic axis
+/// a particle outside `[min, max]` is an error ([`NeighbourError::OutsideBox`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GridBox {
+    /// Lower-left corner.
+    pub min: DVec2,
+    /// Upper-right corner.
+    pub max: DVec2,
+    /// Periodic along x.
+    pub periodic_x: bool,
+    /// Periodic along y.
+    pub periodic_y: bool,
+}
+
+impl GridBox {
+    /// A non-periodic box.
+    pub fn new(min: DVec2, max: DVec2) -> Self {
+        Self {
+            min,
+            max,
+            periodic_x: false,
+            periodic_y: false,
+        }
+    }
+
+    /// The same box with the given periodicity.
+    pub fn with_periodic(self, periodic_x: bool, periodic_y: bool) -> Self {
+        Self {
+            periodic_x,
+            periodic_y,
+            ..self
+        }
+    }
+
+    /// The box's side lengths.
+    pub fn size(&self) -> DVec2 {
+        self.max - self.min
+    }
+
+    /// Checks that the box is finite and not empty.
+    pub fn validate(&self) -> Result<(), NeighbourError> {
+        let size = self.size();
+        if !(self.min.is_finite() && self.max.is_finite()) || size.x <= 0.0 || size.y <= 0.0 {
+            return Err(NeighbourError::InvalidGrid(format!(
+                "box [{}, {}] × [{}, {}] must be finite with max > min",
+                self.min.x, self.max.x, self.min.y, self.max.y
+            )));
+        }
+        Ok(())
+    }
+
+    /// The shortest periodic image of a separation `d = r_i − r_j`.
+    ///
+    /// Along a non-periodic axis `d` is returned unchanged. Along a periodic
+    /// axis of period `L` the result lies in `[−L/2, L/2]`.
+    #[inline]
+    pub fn min_image(&self, mut d: DVec2) -> DVec2 {
+        if self.periodic_x {
+            let l = self.max.x - self.min.x;
+            d.x -= l * (d.x / l).round();
+        }
+        if self.periodic_y {
+            let l = self.max.y - self.min.y;
+            d.y -= l * (d.y / l).round();
+        }
+        d
+    }
+
+    /// Wraps a position into `[min, max)` along the periodic axes.
+    #[inline]
+    pub fn wrap(&self, mut p: DVec2) -> DVec2 {
+        if self.periodic_x {
+            p.x = wrap_into(p.x, self.min.x, self.max.x);
+        }
+        if self.periodic_y {
+            p.y = wrap_into(p.y, self.min.y, self.max.y);
+        }
+        p
+    }
+}
+
+/// Wraps `x` into `[lo, hi)`.
+#[inline]
+fn wrap_into(x: f64, lo: f64, hi: f64) -> f64 {
+    let l = hi - lo;
+    let w = lo + (x - lo).rem_euclid(l);
+    // rem_euclid can round up to exactly `l` for tiny negative offsets.
+    if w >= hi { lo } else { w }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn min_image_picks_the_nearest_copy() {
+        let b = GridBox::new(DVec2::ZERO, DVec2::new(2.0, 1.0)).with_periodic(true, false);
+        let d = b.min_image(DVec2::new(1.9, 0.9));
+        assert!((d.x - (-0.1)).abs() < 1e-12);
+        assert_eq!(d.y, 0.9, "y is not periodic");
+    }
+
+    #[test]
+    fn wrap_returns_into_the_half_open_box() {
+        let b = GridBox::new(DVec2::ZERO, DVec2::ONE).with_periodic(true, true);
+        let p = b.wrap(DVec2::new(1.0, -1e-18));
+        assert!(p.x >= 0.0 && p.x < 1.0 && p.y >= 0.0 && p.y < 1.0, "{p}");
+        let q = b.wrap(DVec2::new(-0.25, 3.5));
+        assert!((q.x - 0.75).abs() < 1e-15 && (q.y - 0.5).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,207 @@
+//! The CSR neighbour list, built in parallel, with an optional Verlet skin.
+
+use crate::{CellGrid, GridBox, NeighbourError};
+use glam::DVec2;
+use rayon::prelude::*;
+
+/// Particles per parallel work unit of the list build.
+const BLOCK: usize = 1024;
+
+/// For every particle `i`, the particles `j ≠ i` closer than the list radius,
+/// stored as CSR: `indices[offsets[i]..offsets[i + 1]]`.
+///
+/// Each particle's list is in the grid's visiting order (cells row by row,
+/// particles by index within a cell), so the list is the same for any number
+/// of threads. With a skin `s` the list radius is `support + s`, and the list
+/// stays valid while no particle has moved more than `s/2` since it was built
+/// (see [`SkinTracker`]): one build can serve all four RK4 stages.
+#[derive(Debug, Clone, Default)]
+pub struct NeighbourList {
+    radius: f64,
+    offsets: Vec<u32>,
+    indices: Vec<u32>,
+}
+
+impl NeighbourList {
+    /// Builds the list of all pairs closer than `radius`, which must not
+    /// exceed the grid's radius. `positions` must be the array the grid was
+    /// built from.
+    pub fn build(
+        grid: &CellGrid,
+        positions: &[DVec2],
+        radius: f64,
+    ) -> Result<Self, NeighbourError> {
+        let mut list = Self::default();
+        list.rebuild(grid, positions, radius)?;
+        Ok(list)
+    }
+
+    /// Rebuilds in place, reusing the allocations.
+    pub fn rebuild(
+        &mut self,
+        grid: &CellGrid,
+        positions: &[DVec2],
+        radius: f64,
+    ) -> Result<(), NeighbourError> {
+        if !(radius > 0.0 && radius <= grid.radius()) {
+            return Err(NeighbourError::InvalidGrid(format!(
+                "list radius {radius} must be positive and at most the grid radius {}",
+                grid.radius()
+            )));
+        }
+        if positions.len() != grid.len() {
+            return Err(NeighbourError::InvalidGrid(format!(
+                "{} positions given but the grid holds {} particles",
+                positions.len(),
+                grid.len()
+            )));
+        }
+        self.radius = radius;
+        let r2_max = radius * radius;
+        let bbox = grid.bbox();
+        let blocks: Vec<(Vec<u32>, Vec<u32>)> = positions
+            .par_chunks(BLOCK)
+            .enumerate()
+            .map(|(b, chunk)| {
+                let mut counts = Vec::with_capacity(chunk.len());
+                let mut found = Vec::with_capacity(chunk.len() * 24);
+                for (k, &pi) in chunk.iter().enumerate() {
+                    let i = (b * BLOCK + k) as u32;
+                    let before = found.len();
+                    collect_neighbours(grid, bbox, positions, i, pi, r2_max, &mut found);
+                    counts.push((found.len() - before) as u32);
+                }
+                (counts, found)
+            })
+            .collect();
+
+        let total: usize = blocks.iter().map(|(_, f)| f.len()).sum();
+        if total >= u32::MAX as usize {
+            return Err(NeighbourError::TooManyParticles(total));
+        }
+        self.offsets.clear();
+        self.offsets.reserve(positions.len() + 1);
+        self.offsets.push(0);
+        self.indices.clear();
+        self.indices.reserve(total);
+        let mut running = 0u32;
+        for (counts, found) in &blocks {
+            for &c in counts {
+                running += c;
+                self.offsets.push(running);
+            }
+            self.indices.extend_from_slice(found);
+        }
+        Ok(())
+    }
+
+    /// The neighbours of particle `i`.
+    #[inline]
+    pub fn neighbours(&self, i: usize) -> &[u32] {
+        &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// The radius the list was built with (support plus skin).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// True for a list of no particles.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Number of directed pairs `(i, j)` stored.
+    pub fn pair_count(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// CSR offsets, `len() + 1` of them.
+    pub fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+
+    /// CSR neighbour indices.
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+}
+
+#[inline]
+fn collect_neighbours(
+    grid: &CellGrid,
+    bbox: &GridBox,
+    positions: &[DVec2],
+    i: u32,
+    pi: DVec2,
+    r2_max: f64,
+    found: &mut Vec<u32>,
+) {
+    let sorted = grid.sorted_indices();
+    for range in grid.stencil_ranges(pi).as_slice() {
+        for &j in &sorted[range.clone()] {
+            if j != i && bbox.min_image(pi - positions[j as usize]).length_squared() < r2_max {
+                found.push(j);
+            }
+        }
+    }
+}
+
+/// Tracks how far particles have moved since a neighbour list was built, to
+/// decide when a list with a skin must be rebuilt.
+#[derive(Debug, Clone)]
+pub struct SkinTracker {
+    skin: f64,
+    reference: Vec<DVec2>,
+}
+
+impl SkinTracker {
+    /// A tracker for lists built with radius `support + skin`.
+    pub fn new(skin: f64) -> Self {
+        Self {
+            skin: skin.max(0.0),
+            reference: Vec::new(),
+        }
+    }
+
+    /// The skin width.
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Records the positions at which the list was built.
+    pub fn record(&mut self, positions: &[DVec2]) {
+        self.reference.clear();
+        self.reference.extend_from_slice(positions);
+    }
+
+    /// The largest displacement since [`SkinTracker::record`], using the
+    /// minimum image along periodic axes.
+    pub fn max_displacement(&self, positions: &[DVec2], bbox: &GridBox) -> f64 {
+        if positions.len() != self.reference.len() {
+            return f64::INFINITY;
+        }
+        positions
+            .par_iter()
+            .zip(self.reference.par_iter())
+            .map(|(&p, &q)| {
+                let d2 = bbox.min_image(p - q).length_squared();
+                if d2.is_nan() { f64::INFINITY } else { d2 }
+            })
+            .reduce(|| 0.0, f64::max)
+            .sqrt()
+    }
+
+    /// True while every pair closer than `radius − skin` at the current
+    /// positions is guaranteed to be in the list: no particle has moved more
+    /// than half the skin. A NaN displacement counts as invalid.
+    pub fn is_valid(&self, positions: &[DVec2], bbox: &GridBox) -> bool {
+        let d = self.max_displacement(positions, bbox);
+        d <= 0.5 * self.skin
+    }
+}

@@ -1,0 +1,26 @@
+# wavesph task runner: `cargo install just`, then `just <recipe>`.
+
+# List the recipes.
+default:
+    @just --list
+
+# Run a case by name (from cases/) or path, in release mode: `just run wedge --dx 0.004`.
+run CASE *ARGS:
+    cargo run --release -p sph-cli -- {{CASE}} {{ARGS}}
+
+# The test suite, as CI runs it.
+test:
+    cargo test --workspace
+
+# Criterion benchmarks (release profile). Results land in target/criterion.
+bench *ARGS:
+    cargo bench --workspace {{ARGS}}
+
+# Long validation runs; they write their figures into docs/validation.md.
+validate TIER="quick":
+    validation/run {{TIER}}
+
+# Formatting and clippy, warnings as errors.
+lint:
+    cargo fmt --all -- --check
+    cargo clippy --workspace --all-targets -- -D warnings
