@@ -1,10 +1,44 @@
 //! # sph-fluid
 //!
-//! The paper's weakly compressible SPH fluid (Section 2, Eq. 3–10): particle
-//! state, continuity, momentum with artificial pressure, the Tait equation of
-//! state, Lo & Shao viscosity, the Shepard filter and RK4 time integration.
+//! The paper's weakly compressible SPH fluid (Section 2, Eq. 3–10):
 //!
-//! It stands on [`sph_kernels`] for the kernels and the neighbour search, and
-//! names no crate above it; the upper crates reach in through hooks.
+//! | piece | where |
+//! |---|---|
+//! | continuity, Eq. 3 | [`continuity::continuity_pair`] |
+//! | momentum, Eq. 4 | [`momentum::pressure_pair`] |
+//! | artificial pressure (Monaghan 2000) | [`artificial_pressure`] |
+//! | Tait equation of state, Eq. 9 | [`Tait`] |
+//! | Lo & Shao viscosity, Eq. 10 | [`viscosity::LoShao`] |
+//! | Shepard filter, Eq. 7–8 | [`shepard::shepard_densities`] |
+//! | RK4 | [`Solver::step`] |
+//!
+//! It stands on [`sph_kernels`] and names no crate above it; boundaries,
+//! bodies and sponges take part through the [`Coupling`] trait.
+
+pub mod artificial_pressure;
+pub mod continuity;
+mod eos;
+mod error;
+mod hooks;
+pub mod momentum;
+mod neighbours;
+mod particles;
+mod rates;
+mod rk4;
+mod settings;
+pub mod shepard;
+mod solver;
+mod timestep;
+pub mod viscosity;
+
+pub use eos::Tait;
+pub use error::{FluidError, HookError};
+pub use hooks::{Coupling, Stage};
+pub use neighbours::NeighbourCache;
+pub use particles::Particles;
+pub use rates::{FluidRates, PressureFields, evaluate_fluid_rates};
+pub use settings::{ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, TimeStepLimits, Viscosity};
+pub use solver::{Clock, Solver};
+pub use timestep::{TimeStep, stable_time_step};
 
 pub use sph_kernels as kernels;

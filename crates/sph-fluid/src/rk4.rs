@@ -1,0 +1,160 @@
+//! Classical fourth-order Runge–Kutta for the fluid and the coupling together.
+
+use crate::hooks::Coupling;
+use crate::solver::Solver;
+use crate::timestep::{TimeStep, stable_time_step};
+use crate::FluidError;
+use glam::DVec2;
+use rayon::prelude::*;
+
+/// The RK4 stage weights of `k1..k4` in the final combination.
+const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
+/// Where each stage sits in the step, as a fraction of `dt`.
+const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+
+/// The state at the start of the step and the running weighted sum of the
+/// stage derivatives.
+#[derive(Debug, Clone, Default)]
+pub struct Rk4Buffers {
+    pos0: Vec<DVec2>,
+    vel0: Vec<DVec2>,
+    rho0: Vec<f64>,
+    sum_pos: Vec<DVec2>,
+    sum_vel: Vec<DVec2>,
+    sum_rho: Vec<f64>,
+    ode0: Vec<f64>,
+    ode: Vec<f64>,
+    ode_rates: Vec<f64>,
+    sum_ode: Vec<f64>,
+}
+
+impl Solver {
+    /// One classical RK4 step: four evaluations at `t`, `t + dt/2` (twice) and
+    /// `t + dt`, with `y ← y0 + dt/6 (k1 + 2k2 + 2k3 + k4)` for fluid positions,
+    /// velocities, densities and the coupling's ODE state alike.
+    ///
+    /// The step size comes from the limits evaluated on `k1`.
+    pub(crate) fn rk4_step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
+        let t = self.clock.time;
+        let mut b = std::mem::take(&mut self.rk4);
+        b.save(&self.particles.pos, &self.particles.vel, &self.particles.rho, coupling);
+
+        let mut ts = None;
+        for stage in 0..4 {
+            let dt_guess = ts.map_or(0.0, |s: TimeStep| s.dt);
+            let t_stage = t + NODES[stage] * dt_guess;
+            let result = self.evaluate(t_stage, stage, coupling, &mut b.ode_rates);
+            if let Err(e) = result {
+                self.rk4 = b;
+                return Err(e);
+            }
+            if stage == 0 {
+                ts = Some(self.choose_time_step(coupling));
+            }
+            let dt = ts.map_or(0.0, |s| s.dt);
+            let w = WEIGHTS[stage];
+            // Advance to the next stage's state, y0 + a dt k, or finish.
+            let a = if stage < 3 { NODES[stage + 1] * dt } else { 0.0 };
+            self.accumulate_and_advance(&mut b, w, a, stage == 0);
+            if stage < 3 {
+                for k in 0..b.ode.len() {
+                    b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
+                }
+                coupling.write_ode(t + NODES[stage + 1] * dt, &b.ode);
+            }
+        }
+        let dt = ts.map_or(0.0, |s| s.dt);
+        self.finish(&b, dt / 6.0);
+        for k in 0..b.ode.len() {
+            b.ode[k] = b.ode0[k] + dt / 6.0 * b.sum_ode[k];
+        }
+        coupling.write_ode(t + dt, &b.ode);
+        self.rk4 = b;
+        Ok(ts.expect("stage 0 chooses the step"))
+    }
+
+    fn choose_time_step(&self, coupling: &dyn Coupling) -> TimeStep {
+        let max_speed2 = self.particles.vel.par_iter().map(|v| v.length_squared()).reduce(|| 0.0, f64::max);
+        let max_accel2 = self.rates.dvel.par_iter().map(|a| a.length_squared()).reduce(|| 0.0, f64::max);
+        let s = &self.settings;
+        stable_time_step(
+            &s.time_step,
+            s.h(),
+            s.c0,
+            max_speed2.sqrt(),
+            max_accel2.sqrt(),
+            s.nu,
+            coupling.max_time_step(),
+        )
+    }
+
+    /// Adds `w k` to the running sums and sets the state to `y0 + a k`,
+    /// where `k` is the current stage's (velocity, acceleration, density rate).
+    fn accumulate_and_advance(&mut self, b: &mut Rk4Buffers, w: f64, a: f64, first: bool) {
+        let bbox = *self.neighbours.bbox();
+        let p = &mut self.particles;
+        let r = &self.rates;
+        (&mut p.pos, &mut p.vel, &mut p.rho, &mut b.sum_pos, &mut b.sum_vel, &mut b.sum_rho)
+            .into_par_iter()
+            .zip((&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho).into_par_iter())
+            .with_min_len(1024)
+            .for_each(|((pos, vel, rho, s_pos, s_vel, s_rho), (pos0, vel0, rho0, dvel, drho))| {
+                let k_pos = *vel;
+                if first {
+                    *s_pos = w * k_pos;
+                    *s_vel = w * *dvel;
+                    *s_rho = w * *drho;
+                } else {
+                    *s_pos += w * k_pos;
+                    *s_vel += w * *dvel;
+                    *s_rho += w * *drho;
+                }
+                *pos = bbox.wrap(*pos0 + a * k_pos);
+                *vel = *vel0 + a * *dvel;
+                *rho = *rho0 + a * *drho;
+            });
+        for k in 0..b.ode_rates.len() {
+            let term = w * b.ode_rates[k];
+            b.sum_ode[k] = if first { term } else { b.sum_ode[k] + term };
+        }
+    }
+
+    /// `y ← y0 + c · Σ w k`.
+    fn finish(&mut self, b: &Rk4Buffers, c: f64) {
+        let bbox = *self.neighbours.bbox();
+        let p = &mut self.particles;
+        (&mut p.pos, &mut p.vel, &mut p.rho)
+            .into_par_iter()
+            .zip((&b.pos0, &b.vel0, &b.rho0, &b.sum_pos, &b.sum_vel, &b.sum_rho).into_par_iter())
+            .with_min_len(1024)
+            .for_each(|((pos, vel, rho), (pos0, vel0, rho0, s_pos, s_vel, s_rho))| {
+                *pos = bbox.wrap(*pos0 + c * *s_pos);
+                *vel = *vel0 + c * *s_vel;
+                *rho = *rho0 + c * *s_rho;
+            });
+    }
+}
+
+impl Rk4Buffers {
+    fn save(&mut self, pos: &[DVec2], vel: &[DVec2], rho: &[f64], coupling: &dyn Coupling) {
+        let n = pos.len();
+        copy_into(&mut self.pos0, pos);
+        copy_into(&mut self.vel0, vel);
+        copy_into(&mut self.rho0, rho);
+        self.sum_pos.resize(n, DVec2::ZERO);
+        self.sum_vel.resize(n, DVec2::ZERO);
+        self.sum_rho.resize(n, 0.0);
+        let m = coupling.ode_len();
+        self.ode0.resize(m, 0.0);
+        coupling.read_ode(&mut self.ode0);
+        copy_into(&mut self.ode, &self.ode0.clone());
+        self.ode_rates.clear();
+        self.ode_rates.resize(m, 0.0);
+        self.sum_ode.resize(m, 0.0);
+    }
+}
+
+fn copy_into<T: Copy>(dst: &mut Vec<T>, src: &[T]) {
+    dst.clear();
+    dst.extend_from_slice(src);
+}

@@ -1,0 +1,274 @@
+//! The fluid's physical constants and numerical choices, as a case file names them.
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use sph_kernels::KernelKind;
+
+/// Everything the fluid solver needs to know that is not particle data.
+///
+/// Every field has a default (the paper's choices for water), so a case
+/// names only what it changes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FluidSettings {
+    /// Initial particle spacing `dx` (the paper's `dp`), m.
+    pub dx: f64,
+    /// Smoothing length over spacing, `h = h_over_dx · dx` (paper: 1.33).
+    pub h_over_dx: f64,
+    /// Reference density `ρ0`, kg/m³ (Eq. 9).
+    pub rho0: f64,
+    /// Numerical sound speed `c0`, m/s (Eq. 9); at least 10 × the largest
+    /// expected flow speed.
+    pub c0: f64,
+    /// Tait exponent `γ` (Eq. 9).
+    pub gamma: f64,
+    /// Kinematic viscosity `ν`, m²/s (Eq. 10).
+    pub nu: f64,
+    /// Body force per unit mass, m/s².
+    pub gravity: DVec2,
+    /// Smoothing kernel.
+    pub kernel: KernelKind,
+    /// Viscous term of Eq. 4.
+    pub viscosity: Viscosity,
+    /// Monaghan's (2000) artificial pressure in Eq. 4.
+    pub artificial_pressure: ArtificialPressure,
+    /// Density re-initialisation, Eq. 7–8.
+    pub density_filter: DensityFilter,
+    /// Time integrator.
+    pub integrator: IntegratorKind,
+    /// Time-step limits.
+    pub time_step: TimeStepLimits,
+    /// Verlet skin of the neighbour list, in units of `h`. A list built with
+    /// radius `2h + skin` serves every stage until some particle has moved
+    /// `skin/2`.
+    pub neighbour_skin_over_h: f64,
+}
+
+impl Default for FluidSettings {
+    fn default() -> Self {
+        Self {
+            dx: 0.01,
+            h_over_dx: 1.33,
+            rho0: 1000.0,
+            c0: 20.0,
+            gamma: 7.0,
+            nu: 1.0e-6,
+            gravity: DVec2::new(0.0, -9.81),
+            kernel: KernelKind::CubicSpline,
+            viscosity: Viscosity::default(),
+            artificial_pressure: ArtificialPressure::default(),
+            density_filter: DensityFilter::default(),
+            integrator: IntegratorKind::Rk4,
+            time_step: TimeStepLimits::default(),
+            neighbour_skin_over_h: 0.2,
+        }
+    }
+}
+
+impl FluidSettings {
+    /// The smoothing length `h`.
+    pub fn h(&self) -> f64 {
+        self.h_over_dx * self.dx
+    }
+
+    /// The Tait stiffness `B = c0² ρ0 / γ` (Eq. 9).
+    pub fn tait_b(&self) -> f64 {
+        self.c0 * self.c0 * self.rho0 / self.gamma
+    }
+
+    /// The mass of a fluid particle on a square lattice of spacing `dx`.
+    pub fn particle_mass(&self) -> f64 {
+        self.rho0 * self.dx * self.dx
+    }
+
+    /// Checks the settings, returning the name of the first bad field and why.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        let positive = [
+            ("dx", self.dx),
+            ("h_over_dx", self.h_over_dx),
+            ("rho0", self.rho0),
+            ("c0", self.c0),
+            ("gamma", self.gamma),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((name, format!("must be finite and positive, got {v}")));
+            }
+        }
+        if !(self.nu.is_finite() && self.nu >= 0.0) {
+            return Err(("nu", format!("must be finite and non-negative, got {}", self.nu)));
+        }
+        if !self.gravity.is_finite() {
+            return Err(("gravity", format!("must be finite, got {}", self.gravity)));
+        }
+        if !(self.neighbour_skin_over_h.is_finite() && self.neighbour_skin_over_h >= 0.0) {
+            return Err((
+                "neighbour_skin_over_h",
+                format!("must be finite and non-negative, got {}", self.neighbour_skin_over_h),
+            ));
+        }
+        self.viscosity.validate()?;
+        self.artificial_pressure.validate()?;
+        if let DensityFilter::Shepard { every: 0 } = self.density_filter {
+            return Err(("density_filter.every", "must be at least 1".into()));
+        }
+        self.time_step.validate()
+    }
+}
+
+/// The viscous term of the momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Viscosity {
+    /// Lo & Shao (2002) laminar viscosity, the paper's Eq. 10, with the
+    /// physical `ν`. `η = eta_over_h · h` (paper: 0.1).
+    LoShao {
+        /// `η / h`.
+        eta_over_h: f64,
+    },
+    /// Monaghan's (1992) artificial viscosity with coefficient `α`
+    /// (`ν` is then unused).
+    Artificial {
+        /// `α`, typically 0.01–0.1.
+        alpha: f64,
+    },
+}
+
+impl Default for Viscosity {
+    fn default() -> Self {
+        Viscosity::LoShao { eta_over_h: 0.1 }
+    }
+}
+
+impl Viscosity {
+    fn validate(&self) -> Result<(), (&'static str, String)> {
+        match *self {
+            Viscosity::LoShao { eta_over_h } if !(eta_over_h.is_finite() && eta_over_h > 0.0) => Err((
+                "viscosity.eta_over_h",
+                format!("must be finite and positive, got {eta_over_h}"),
+            )),
+            Viscosity::Artificial { alpha } if !(alpha.is_finite() && alpha >= 0.0) => Err((
+                "viscosity.alpha",
+                format!("must be finite and non-negative, got {alpha}"),
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Monaghan's (2000) artificial pressure: an extra repulsion `R_ij f_ij^n`
+/// in Eq. 4, with `f_ij = W(r_ij)/W(dx)`, against the tensile instability.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArtificialPressure {
+    /// Switch it off entirely.
+    pub enabled: bool,
+    /// The exponent `n` (paper: 4).
+    pub n: i32,
+    /// `ε` for a particle in tension, `p < 0` (paper: 0.2).
+    pub eps_negative: f64,
+    /// `ε` for a particle in compression, `p ≥ 0` (paper: 0.01).
+    pub eps_positive: f64,
+}
+
+impl Default for ArtificialPressure {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            n: 4,
+            eps_negative: 0.2,
+            eps_positive: 0.01,
+        }
+    }
+}
+
+impl ArtificialPressure {
+    fn validate(&self) -> Result<(), (&'static str, String)> {
+        if self.n < 1 {
+            return Err(("artificial_pressure.n", format!("must be at least 1, got {}", self.n)));
+        }
+        for (name, v) in [
+            ("artificial_pressure.eps_negative", self.eps_negative),
+            ("artificial_pressure.eps_positive", self.eps_positive),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err((name, format!("must be finite and non-negative, got {v}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Density re-initialisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum DensityFilter {
+    /// No filter.
+    None,
+    /// The zero-order Shepard filter of Eq. 7–8 every `every` steps (paper: 20).
+    Shepard {
+        /// Steps between filters.
+        every: u32,
+    },
+}
+
+impl Default for DensityFilter {
+    fn default() -> Self {
+        DensityFilter::Shepard { every: 20 }
+    }
+}
+
+/// The time integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum IntegratorKind {
+    /// Classical fourth-order Runge–Kutta, four evaluations a step (the paper's).
+    #[default]
+    Rk4,
+}
+
+/// The time-step limits (Monaghan 1992; Morris et al. 1997):
+/// `dt = min(cfl · h/(c0 + |u|max), force · √(h/|a|max), viscous · h²/ν)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimeStepLimits {
+    /// Acoustic Courant number.
+    pub cfl: f64,
+    /// Force-limit coefficient.
+    pub force: f64,
+    /// Viscous-diffusion coefficient.
+    pub viscous: f64,
+    /// A fixed step in seconds that overrides the limits (for convergence
+    /// studies); the limits are still checked and reported.
+    pub fixed: Option<f64>,
+}
+
+impl Default for TimeStepLimits {
+    fn default() -> Self {
+        Self {
+            cfl: 0.25,
+            force: 0.25,
+            viscous: 0.125,
+            fixed: None,
+        }
+    }
+}
+
+impl TimeStepLimits {
+    fn validate(&self) -> Result<(), (&'static str, String)> {
+        for (name, v) in [
+            ("time_step.cfl", self.cfl),
+            ("time_step.force", self.force),
+            ("time_step.viscous", self.viscous),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((name, format!("must be finite and positive, got {v}")));
+            }
+        }
+        match self.fixed {
+            Some(dt) if !(dt.is_finite() && dt > 0.0) => {
+                Err(("time_step.fixed", format!("must be finite and positive, got {dt}")))
+            }
+            _ => Ok(()),
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! The fluid solver: state, neighbours and the step, composed from the small pieces.
+
+use crate::hooks::{Coupling, Stage};
+use crate::neighbours::NeighbourCache;
+use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
+use crate::rk4::Rk4Buffers;
+use crate::shepard::shepard_densities;
+use crate::timestep::TimeStep;
+use crate::{DensityFilter, FluidError, FluidSettings, Particles, Tait};
+use glam::DVec2;
+use rayon::prelude::*;
+use sph_kernels::{GridBox, NeighbourError};
+
+/// Where the run is in time.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Clock {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Completed steps.
+    pub step: u64,
+    /// Rate evaluations so far (four per RK4 step).
+    pub evaluations: u64,
+}
+
+/// The WCSPH fluid solver of the paper's Section 2.
+///
+/// It owns the fluid particles and advances them, together with whatever a
+/// [`Coupling`] adds (boundaries, bodies), by one step at a time.
+#[derive(Debug, Clone)]
+pub struct Solver {
+    pub(crate) settings: FluidSettings,
+    pub(crate) eos: Tait,
+    pub(crate) particles: Particles,
+    pub(crate) neighbours: NeighbourCache,
+    pub(crate) pressure: PressureFields,
+    pub(crate) rates: FluidRates,
+    pub(crate) rk4: Rk4Buffers,
+    pub(crate) clock: Clock,
+    pub(crate) last_step: Option<TimeStep>,
+    density_scratch: Vec<f64>,
+}
+
+impl Solver {
+    /// A solver for `particles` inside `bbox` (which also sets periodicity).
+    pub fn new(settings: FluidSettings, bbox: GridBox, particles: Particles) -> Result<Self, FluidError> {
+        settings
+            .validate()
+            .map_err(|(field, reason)| FluidError::InvalidSetting { field, reason })?;
+        particles.check_lengths().map_err(FluidError::Inconsistent)?;
+        let h = settings.h();
+        let neighbours = NeighbourCache::new(bbox, 2.0 * h, settings.neighbour_skin_over_h * h)?;
+        let eos = Tait::new(settings.rho0, settings.c0, settings.gamma);
+        Ok(Self {
+            settings,
+            eos,
+            particles,
+            neighbours,
+            pressure: PressureFields::default(),
+            rates: FluidRates::default(),
+            rk4: Rk4Buffers::default(),
+            clock: Clock::default(),
+            last_step: None,
+            density_scratch: Vec::new(),
+        })
+    }
+
+    /// Advances fluid and coupling by one step; returns the step taken.
+    ///
+    /// On error the solver's state is that of the failed step and should not
+    /// be continued; the caller keeps its last good output.
+    pub fn step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
+        if !self.neighbours.is_valid(&self.particles.pos) {
+            self.rebuild_sorted(coupling)?;
+        }
+        let ts = self.rk4_step(coupling)?;
+        self.clock.step += 1;
+        self.clock.time += ts.dt;
+        if let DensityFilter::Shepard { every } = self.settings.density_filter
+            && self.clock.step.is_multiple_of(u64::from(every))
+        {
+            self.apply_shepard_filter()?;
+        }
+        let (t, dt) = (self.clock.time, ts.dt);
+        coupling
+            .after_step(t, dt, &mut self.particles)
+            .map_err(|source| self.hook_error(source))?;
+        self.check_state()?;
+        self.last_step = Some(ts);
+        Ok(ts)
+    }
+
+    /// Rebuilds the neighbours and reorders the particles by cell.
+    fn rebuild_sorted(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
+        self.rebuild_neighbours()?;
+        let perm = self.neighbours.grid().sorting_permutation();
+        if !perm.is_identity() {
+            self.particles.permute(&perm);
+            coupling.fluid_reordered(&perm);
+            self.rebuild_neighbours()?;
+        }
+        Ok(())
+    }
+
+    fn rebuild_neighbours(&mut self) -> Result<(), FluidError> {
+        self.neighbours
+            .rebuild(&self.particles.pos)
+            .map_err(|e| self.neighbour_error(e))
+    }
+
+    /// One evaluation of all rates at the current (stage) state and time `t`.
+    pub(crate) fn evaluate(
+        &mut self,
+        t: f64,
+        stage: usize,
+        coupling: &mut dyn Coupling,
+        ode_rates: &mut [f64],
+    ) -> Result<(), FluidError> {
+        if !self.neighbours.is_valid(&self.particles.pos) {
+            self.rebuild_neighbours()?;
+        }
+        self.pressure.update(&self.particles.rho, &self.eos, &self.settings);
+        evaluate_fluid_rates(
+            &self.settings,
+            &self.particles,
+            &self.pressure,
+            self.neighbours.list(),
+            self.neighbours.bbox(),
+            &mut self.rates,
+        );
+        let view = Stage {
+            time: t,
+            index: stage,
+            particles: &self.particles,
+            pressure: &self.pressure.p,
+            grid: self.neighbours.grid(),
+            bbox: self.neighbours.bbox(),
+            settings: &self.settings,
+        };
+        let result = coupling.stage_rates(&view, &mut self.rates, ode_rates);
+        self.clock.evaluations += 1;
+        result.map_err(|source| self.hook_error(source))
+    }
+
+    fn apply_shepard_filter(&mut self) -> Result<(), FluidError> {
+        if !self.neighbours.is_valid(&self.particles.pos) {
+            self.rebuild_neighbours()?;
+        }
+        shepard_densities(
+            self.settings.kernel,
+            self.settings.h(),
+            &self.particles,
+            self.neighbours.list(),
+            self.neighbours.bbox(),
+            &mut self.density_scratch,
+        );
+        std::mem::swap(&mut self.particles.rho, &mut self.density_scratch);
+        Ok(())
+    }
+
+    /// Fails on the lowest-indexed particle with a non-finite state or
+    /// outside the box along a bounded axis.
+    fn check_state(&self) -> Result<(), FluidError> {
+        let p = &self.particles;
+        let bbox = *self.neighbours.bbox();
+        let inside = |x: DVec2| {
+            (bbox.periodic_x || (bbox.min.x..=bbox.max.x).contains(&x.x))
+                && (bbox.periodic_y || (bbox.min.y..=bbox.max.y).contains(&x.y))
+        };
+        let bad = (0..p.len()).into_par_iter().position_first(|i| {
+            !(p.pos[i].is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite() && p.rho[i] > 0.0 && inside(p.pos[i]))
+        });
+        let Some(i) = bad else { return Ok(()) };
+        let (step, time, id, position) = (self.clock.step, self.clock.time, p.id[i], p.pos[i]);
+        let field = if !position.is_finite() {
+            "position"
+        } else if !p.vel[i].is_finite() {
+            "velocity"
+        } else if !(p.rho[i].is_finite() && p.rho[i] > 0.0) {
+            "density"
+        } else {
+            return Err(FluidError::LeftDomain { step, time, id, position });
+        };
+        Err(FluidError::NonFinite { step, time, id, field, position })
+    }
+
+    fn neighbour_error(&self, e: NeighbourError) -> FluidError {
+        let (step, time) = (self.clock.step, self.clock.time);
+        match e {
+            NeighbourError::OutsideBox { index, position, .. } => FluidError::LeftDomain {
+                step,
+                time,
+                id: self.particles.id[index],
+                position,
+            },
+            NeighbourError::NonFinite { index, position } => FluidError::NonFinite {
+                step,
+                time,
+                id: self.particles.id[index],
+                field: "position",
+                position,
+            },
+            other => FluidError::Neighbour(other),
+        }
+    }
+
+    fn hook_error(&self, source: crate::HookError) -> FluidError {
+        FluidError::Hook { step: self.clock.step, time: self.clock.time, source }
+    }
+
+    /// The fluid particles.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Mutable access to the particles (for example to set an initial
+    /// field); the neighbour lists are rebuilt at the next step.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        self.neighbours.invalidate();
+        &mut self.particles
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &FluidSettings {
+        &self.settings
+    }
+
+    /// The equation of state in use.
+    pub fn eos(&self) -> &Tait {
+        &self.eos
+    }
+
+    /// The pressure of every particle from its current density (Eq. 9).
+    pub fn pressures(&self) -> Vec<f64> {
+        self.particles.rho.par_iter().map(|&rho| self.eos.pressure(rho)).collect()
+    }
+
+    /// Time, steps and evaluations.
+    pub fn clock(&self) -> Clock {
+        self.clock
+    }
+
+    /// Sets the clock, for a resumed run.
+    pub fn set_clock(&mut self, clock: Clock) {
+        self.clock = clock;
+    }
+
+    /// The last step's time-step limits.
+    pub fn last_time_step(&self) -> Option<TimeStep> {
+        self.last_step
+    }
+
+    /// How many times the neighbour list was built.
+    pub fn neighbour_builds(&self) -> u64 {
+        self.neighbours.builds()
+    }
+
+    /// The search box.
+    pub fn bbox(&self) -> &GridBox {
+        self.neighbours.bbox()
+    }
+}

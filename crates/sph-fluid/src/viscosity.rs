@@ -1,0 +1,110 @@
+//! The viscous term of Eq. 4: Lo & Shao (Eq. 10), or Monaghan's artificial viscosity.
+
+use glam::DVec2;
+
+/// What a viscous model needs to know about a pair `i, j`.
+#[derive(Debug, Clone, Copy)]
+pub struct ViscousPair {
+    /// Mass of `j`.
+    pub m_j: f64,
+    /// Densities.
+    pub rho_i: f64,
+    /// Density of `j`.
+    pub rho_j: f64,
+    /// `r_ij = r_i − r_j`.
+    pub r_ij: DVec2,
+    /// `|r_ij|²`.
+    pub r2: f64,
+    /// `u_ij = u_i − u_j`.
+    pub u_ij: DVec2,
+    /// `∇_i W_ij`.
+    pub grad_w: DVec2,
+}
+
+/// A viscous acceleration law, evaluated pair by pair. Implementations are
+/// small `Copy` values, so the evaluation loop is generic over them.
+pub trait ViscousTerm: Copy + Send + Sync {
+    /// `j`'s contribution to the viscous acceleration of `i`.
+    fn pair(&self, pair: &ViscousPair) -> DVec2;
+}
+
+/// Lo & Shao (2002), the paper's Eq. 10, with `μ = ρν`:
+/// `ν(∇²u)_i = Σ_j m_j 4(μ_i + μ_j)/(ρ_i + ρ_j)² · (r_ij·∇_i W_ij)/(r_ij² + η²) · u_ij`.
+#[derive(Debug, Clone, Copy)]
+pub struct LoShao {
+    /// Kinematic viscosity.
+    pub nu: f64,
+    /// `η²`, with `η = 0.1 h` in the paper.
+    pub eta2: f64,
+}
+
+impl ViscousTerm for LoShao {
+    #[inline]
+    fn pair(&self, p: &ViscousPair) -> DVec2 {
+        let mu_i = p.rho_i * self.nu;
+        let mu_j = p.rho_j * self.nu;
+        let rho_sum = p.rho_i + p.rho_j;
+        let coeff = p.m_j * 4.0 * (mu_i + mu_j) / (rho_sum * rho_sum) * p.r_ij.dot(p.grad_w) / (p.r2 + self.eta2);
+        p.u_ij * coeff
+    }
+}
+
+/// Monaghan's (1992) artificial viscosity:
+/// `−m_j Π_ij ∇_i W_ij`, `Π_ij = −α c0 h (u_ij·r_ij)/((r_ij² + η²) ρ̄_ij)` for
+/// approaching pairs (`u_ij·r_ij < 0`), zero otherwise.
+#[derive(Debug, Clone, Copy)]
+pub struct ArtificialViscosity {
+    /// `α`.
+    pub alpha: f64,
+    /// Sound speed `c0`.
+    pub c0: f64,
+    /// Smoothing length.
+    pub h: f64,
+    /// `η² = 0.01 h²`.
+    pub eta2: f64,
+}
+
+impl ViscousTerm for ArtificialViscosity {
+    #[inline]
+    fn pair(&self, p: &ViscousPair) -> DVec2 {
+        let ur = p.u_ij.dot(p.r_ij);
+        if ur >= 0.0 {
+            return DVec2::ZERO;
+        }
+        let mu = self.h * ur / (p.r2 + self.eta2);
+        let pi_ij = -self.alpha * self.c0 * mu / (0.5 * (p.rho_i + p.rho_j));
+        p.grad_w * (-p.m_j * pi_ij)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair(u_ij: DVec2) -> ViscousPair {
+        let r_ij = DVec2::new(0.01, 0.0);
+        ViscousPair {
+            m_j: 0.1,
+            rho_i: 1000.0,
+            rho_j: 1000.0,
+            r_ij,
+            r2: r_ij.length_squared(),
+            u_ij,
+            // A kernel gradient points along r_ij with a negative slope.
+            grad_w: -r_ij * 1.0e4,
+        }
+    }
+
+    #[test]
+    fn both_models_oppose_the_relative_velocity_of_approach() {
+        let approaching = DVec2::new(-1.0, 0.0);
+        let ls = LoShao { nu: 1e-6, eta2: 1e-6 };
+        let av = ArtificialViscosity { alpha: 0.1, c0: 20.0, h: 0.0133, eta2: 1e-6 };
+        for a in [ls.pair(&pair(approaching)), av.pair(&pair(approaching))] {
+            assert!(a.dot(approaching) < 0.0, "{a} does not oppose {approaching}");
+        }
+        assert_eq!(av.pair(&pair(-approaching)), DVec2::ZERO, "no artificial viscosity when separating");
+        let shear = DVec2::new(0.0, 1.0);
+        assert!(ls.pair(&pair(shear)).dot(shear) < 0.0, "Lo–Shao damps shear");
+    }
+}
