@@ -4,7 +4,10 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use sph_fluid::kernels::{DVec2, GridBox};
-use sph_fluid::{FluidRates, FluidSettings, NeighbourCache, Particles, PressureFields, Tait, evaluate_fluid_rates};
+use sph_fluid::{
+    FluidRates, FluidSettings, NeighbourCache, Particles, PressureFields, Tait,
+    evaluate_fluid_rates,
+};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -14,13 +17,19 @@ fn block(side: usize, settings: &FluidSettings) -> (Particles, GridBox) {
         .map(|k| DVec2::new((k % side) as f64 + 0.5, (k / side) as f64 + 0.5) * dx)
         .collect();
     // A smooth velocity and density perturbation so that every term does work.
-    let vel = pos.iter().map(|p| DVec2::new((p.y * 7.0).sin(), (p.x * 5.0).cos())).collect();
+    let vel = pos
+        .iter()
+        .map(|p| DVec2::new((p.y * 7.0).sin(), (p.x * 5.0).cos()))
+        .collect();
     let mut particles = Particles::uniform(pos, vel, settings.rho0, settings.particle_mass());
     for (rho, p) in particles.rho.iter_mut().zip(&particles.pos) {
         *rho *= 1.0 + 0.002 * (p.x * 11.0).sin();
     }
     let l = side as f64 * dx;
-    (particles, GridBox::new(DVec2::ZERO, DVec2::splat(l)).with_periodic(true, true))
+    (
+        particles,
+        GridBox::new(DVec2::ZERO, DVec2::splat(l)).with_periodic(true, true),
+    )
 }
 
 fn bench_rates(c: &mut Criterion) {
@@ -34,16 +43,28 @@ fn bench_rates(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("fluid_rates");
     group.throughput(Throughput::Elements(n as u64));
-    group.sample_size(20).measurement_time(Duration::from_secs(5));
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(5));
     for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         let mut pressure = PressureFields::default();
         let mut rates = FluidRates::default();
         group.bench_function(BenchmarkId::new(format!("{n}"), threads), |b| {
             pool.install(|| {
                 b.iter(|| {
                     pressure.update(&particles.rho, &eos, &settings);
-                    evaluate_fluid_rates(&settings, black_box(&particles), &pressure, cache.list(), &bbox, &mut rates);
+                    evaluate_fluid_rates(
+                        &settings,
+                        black_box(&particles),
+                        &pressure,
+                        cache.list(),
+                        &bbox,
+                        &mut rates,
+                    );
                 })
             })
         });

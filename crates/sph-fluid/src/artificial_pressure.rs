@@ -9,7 +9,11 @@ pub fn artificial_pressure_coefficient(p: f64, rho: f64, ap: &ArtificialPressure
     if !ap.enabled {
         return 0.0;
     }
-    let eps = if p < 0.0 { ap.eps_negative } else { ap.eps_positive };
+    let eps = if p < 0.0 {
+        ap.eps_negative
+    } else {
+        ap.eps_positive
+    };
     eps * p.abs() / (rho * rho)
 }
 
@@ -26,11 +30,24 @@ mod tests {
     #[test]
     fn coefficient_follows_the_sign_of_pressure() {
         let ap = ArtificialPressure::default();
-        assert_eq!(artificial_pressure_coefficient(-1000.0, 1000.0, &ap), 0.2 * 1e-3);
-        assert_eq!(artificial_pressure_coefficient(1000.0, 1000.0, &ap), 0.01 * 1e-3);
-        let off = ArtificialPressure { enabled: false, ..ap };
+        assert_eq!(
+            artificial_pressure_coefficient(-1000.0, 1000.0, &ap),
+            0.2 * 1e-3
+        );
+        assert_eq!(
+            artificial_pressure_coefficient(1000.0, 1000.0, &ap),
+            0.01 * 1e-3
+        );
+        let off = ArtificialPressure {
+            enabled: false,
+            ..ap
+        };
         assert_eq!(artificial_pressure_coefficient(-1000.0, 1000.0, &off), 0.0);
-        assert_eq!(artificial_pressure_factor(2.0, 0.5, 4), 1.0, "f = 1 at r = dx");
+        assert_eq!(
+            artificial_pressure_factor(2.0, 0.5, 4),
+            1.0,
+            "f = 1 at r = dx"
+        );
         assert_eq!(artificial_pressure_factor(1.0, 0.5, 4), 0.0625);
     }
 }

@@ -17,7 +17,8 @@ impl Tait {
     /// The equation of state for reference density `rho0`, sound speed `c0`
     /// and exponent `gamma`.
     pub fn new(rho0: f64, c0: f64, gamma: f64) -> Self {
-        let gamma_int = (gamma.fract() == 0.0 && (1.0..=16.0).contains(&gamma)).then_some(gamma as i32);
+        let gamma_int =
+            (gamma.fract() == 0.0 && (1.0..=16.0).contains(&gamma)).then_some(gamma as i32);
         Self {
             rho0,
             inv_rho0: 1.0 / rho0,
@@ -61,12 +62,24 @@ mod tests {
         assert_eq!(eos.pressure(1000.0), 0.0);
         assert_relative_eq!(eos.b(), 400.0 * 1000.0 / 7.0);
         for p in [-2000.0, 0.0, 5886.0, 1.0e5] {
-            assert_relative_eq!(eos.pressure(eos.density(p)), p, max_relative = 1e-12, epsilon = 1e-9);
+            assert_relative_eq!(
+                eos.pressure(eos.density(p)),
+                p,
+                max_relative = 1e-12,
+                epsilon = 1e-9
+            );
         }
         // Linearised: dp/dρ at ρ0 is c0².
         let d = 1e-6;
-        assert_relative_eq!((eos.pressure(1000.0 + d) - eos.pressure(1000.0 - d)) / (2.0 * d), 400.0, max_relative = 1e-6);
+        assert_relative_eq!(
+            (eos.pressure(1000.0 + d) - eos.pressure(1000.0 - d)) / (2.0 * d),
+            400.0,
+            max_relative = 1e-6
+        );
         let non_integer = Tait::new(1000.0, 20.0, 7.5);
-        assert_relative_eq!(non_integer.pressure(1010.0), 400.0 * 1000.0 / 7.5 * (1.01f64.powf(7.5) - 1.0));
+        assert_relative_eq!(
+            non_integer.pressure(1010.0),
+            400.0 * 1000.0 / 7.5 * (1.01f64.powf(7.5) - 1.0)
+        );
     }
 }

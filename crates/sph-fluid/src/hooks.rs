@@ -51,7 +51,12 @@ pub trait Coupling: Send {
     fn write_ode(&mut self, _t: f64, _y: &[f64]) {}
 
     /// Adds the coupling's forces to the fluid rates and writes its ODE rates.
-    fn stage_rates(&mut self, _stage: &Stage<'_>, _rates: &mut FluidRates, _ode_rates: &mut [f64]) -> Result<(), HookError> {
+    fn stage_rates(
+        &mut self,
+        _stage: &Stage<'_>,
+        _rates: &mut FluidRates,
+        _ode_rates: &mut [f64],
+    ) -> Result<(), HookError> {
         Ok(())
     }
 
@@ -62,7 +67,12 @@ pub trait Coupling: Send {
 
     /// Runs after a complete step, with the fluid at its new state: filters
     /// such as a sponge layer act here.
-    fn after_step(&mut self, _t: f64, _dt: f64, _particles: &mut Particles) -> Result<(), HookError> {
+    fn after_step(
+        &mut self,
+        _t: f64,
+        _dt: f64,
+        _particles: &mut Particles,
+    ) -> Result<(), HookError> {
         Ok(())
     }
 

@@ -27,6 +27,7 @@ mod rates;
 mod rk4;
 mod settings;
 pub mod shepard;
+pub mod shifting;
 mod solver;
 mod timestep;
 pub mod viscosity;
@@ -37,7 +38,10 @@ pub use hooks::{Coupling, Stage};
 pub use neighbours::NeighbourCache;
 pub use particles::Particles;
 pub use rates::{FluidRates, PressureFields, evaluate_fluid_rates};
-pub use settings::{ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, TimeStepLimits, Viscosity};
+pub use settings::{
+    ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, Shifting, TimeStepLimits,
+    Viscosity,
+};
 pub use solver::{Clock, Solver};
 pub use timestep::{TimeStep, stable_time_step};
 

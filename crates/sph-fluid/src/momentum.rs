@@ -10,6 +10,12 @@ use glam::DVec2;
 /// and `j` and `∇_i W_ij = −∇_j W_ji`, so the pair forces are equal and
 /// opposite and momentum is conserved.
 #[inline]
-pub fn pressure_pair(m_j: f64, p_rho2_i: f64, p_rho2_j: f64, artificial: f64, grad_w: DVec2) -> DVec2 {
+pub fn pressure_pair(
+    m_j: f64,
+    p_rho2_i: f64,
+    p_rho2_j: f64,
+    artificial: f64,
+    grad_w: DVec2,
+) -> DVec2 {
     grad_w * (-m_j * (p_rho2_i + p_rho2_j + artificial))
 }

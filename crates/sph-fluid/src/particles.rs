@@ -79,7 +79,11 @@ impl Particles {
 
     /// Total kinetic energy `Σ ½ m |u|²`.
     pub fn kinetic_energy(&self) -> f64 {
-        self.mass.iter().zip(&self.vel).map(|(&m, u)| 0.5 * m * u.length_squared()).sum()
+        self.mass
+            .iter()
+            .zip(&self.vel)
+            .map(|(&m, u)| 0.5 * m * u.length_squared())
+            .sum()
     }
 
     /// Total mass.

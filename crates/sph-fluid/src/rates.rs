@@ -31,7 +31,7 @@ impl FluidRates {
 pub struct PressureFields {
     /// `p_i` from Eq. 9.
     pub p: Vec<f64>,
-    /// `p_i/ρ_i²`.
+    /// `(p_i + p_b)/ρ_i²`, with the background pressure `p_b`.
     pub p_rho2: Vec<f64>,
     /// `R_i` of the artificial pressure.
     pub r_art: Vec<f64>,
@@ -46,13 +46,14 @@ impl PressureFields {
         self.p_rho2.resize(n, 0.0);
         self.r_art.resize(n, 0.0);
         let ap = &settings.artificial_pressure;
+        let p_b = settings.background_pressure;
         (&mut self.p, &mut self.p_rho2, &mut self.r_art)
             .into_par_iter()
             .zip(rho.par_iter())
             .with_min_len(1024)
             .for_each(|((p, p_rho2, r_art), &rho)| {
                 *p = eos.pressure(rho);
-                *p_rho2 = *p / (rho * rho);
+                *p_rho2 = (*p + p_b) / (rho * rho);
                 *r_art = artificial_pressure_coefficient(*p, rho, ap);
             });
     }
@@ -83,8 +84,24 @@ pub fn evaluate_fluid_rates(
 ) {
     let h = settings.h();
     match settings.kernel {
-        KernelKind::CubicSpline => with_viscosity(CubicSpline::new(h), settings, particles, pressure, list, bbox, rates),
-        KernelKind::WendlandC2 => with_viscosity(WendlandC2::new(h), settings, particles, pressure, list, bbox, rates),
+        KernelKind::CubicSpline => with_viscosity(
+            CubicSpline::new(h),
+            settings,
+            particles,
+            pressure,
+            list,
+            bbox,
+            rates,
+        ),
+        KernelKind::WendlandC2 => with_viscosity(
+            WendlandC2::new(h),
+            settings,
+            particles,
+            pressure,
+            list,
+            bbox,
+            rates,
+        ),
     }
 }
 
@@ -107,11 +124,19 @@ fn with_viscosity<K: Kernel>(
     };
     match settings.viscosity {
         Viscosity::LoShao { eta_over_h } => {
-            let visc = LoShao { nu: settings.nu, eta2: (eta_over_h * h).powi(2) };
+            let visc = LoShao {
+                nu: settings.nu,
+                eta2: (eta_over_h * h).powi(2),
+            };
             pair_loop(kernel, visc, consts, particles, pressure, list, bbox, rates)
         }
         Viscosity::Artificial { alpha } => {
-            let visc = ArtificialViscosity { alpha, c0: settings.c0, h, eta2: 0.01 * h * h };
+            let visc = ArtificialViscosity {
+                alpha,
+                c0: settings.c0,
+                h,
+                eta2: 0.01 * h * h,
+            };
             pair_loop(kernel, visc, consts, particles, pressure, list, bbox, rates)
         }
     }
@@ -130,7 +155,12 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
 ) {
     let n = particles.len();
     rates.resize(n);
-    let (pos, vel, rho, mass) = (&particles.pos, &particles.vel, &particles.rho, &particles.mass);
+    let (pos, vel, rho, mass) = (
+        &particles.pos,
+        &particles.vel,
+        &particles.rho,
+        &particles.mass,
+    );
     rates
         .dvel
         .par_iter_mut()
@@ -155,12 +185,21 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
                 let m_j = mass[j];
                 drho_i += continuity_pair(m_j, u_ij, grad_w);
                 let artificial = if c.artificial {
-                    (r_i + pressure.r_art[j]) * artificial_pressure_factor(kernel.value(r), c.inv_w_dx, c.n)
+                    (r_i + pressure.r_art[j])
+                        * artificial_pressure_factor(kernel.value(r), c.inv_w_dx, c.n)
                 } else {
                     0.0
                 };
                 acc += pressure_pair(m_j, p_rho2_i, pressure.p_rho2[j], artificial, grad_w);
-                acc += visc.pair(&ViscousPair { m_j, rho_i, rho_j: rho[j], r_ij, r2, u_ij, grad_w });
+                acc += visc.pair(&ViscousPair {
+                    m_j,
+                    rho_i,
+                    rho_j: rho[j],
+                    r_ij,
+                    r2,
+                    u_ij,
+                    grad_w,
+                });
             }
             *dvel = acc + c.gravity;
             *drho = drho_i;

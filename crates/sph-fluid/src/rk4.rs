@@ -1,9 +1,9 @@
 //! Classical fourth-order Runge–Kutta for the fluid and the coupling together.
 
+use crate::FluidError;
 use crate::hooks::Coupling;
 use crate::solver::Solver;
 use crate::timestep::{TimeStep, stable_time_step};
-use crate::FluidError;
 use glam::DVec2;
 use rayon::prelude::*;
 
@@ -37,7 +37,12 @@ impl Solver {
     pub(crate) fn rk4_step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
         let t = self.clock.time;
         let mut b = std::mem::take(&mut self.rk4);
-        b.save(&self.particles.pos, &self.particles.vel, &self.particles.rho, coupling);
+        b.save(
+            &self.particles.pos,
+            &self.particles.vel,
+            &self.particles.rho,
+            coupling,
+        );
 
         let mut ts = None;
         for stage in 0..4 {
@@ -54,7 +59,11 @@ impl Solver {
             let dt = ts.map_or(0.0, |s| s.dt);
             let w = WEIGHTS[stage];
             // Advance to the next stage's state, y0 + a dt k, or finish.
-            let a = if stage < 3 { NODES[stage + 1] * dt } else { 0.0 };
+            let a = if stage < 3 {
+                NODES[stage + 1] * dt
+            } else {
+                0.0
+            };
             self.accumulate_and_advance(&mut b, w, a, stage == 0);
             if stage < 3 {
                 for k in 0..b.ode.len() {
@@ -74,8 +83,18 @@ impl Solver {
     }
 
     fn choose_time_step(&self, coupling: &dyn Coupling) -> TimeStep {
-        let max_speed2 = self.particles.vel.par_iter().map(|v| v.length_squared()).reduce(|| 0.0, f64::max);
-        let max_accel2 = self.rates.dvel.par_iter().map(|a| a.length_squared()).reduce(|| 0.0, f64::max);
+        let max_speed2 = self
+            .particles
+            .vel
+            .par_iter()
+            .map(|v| v.length_squared())
+            .reduce(|| 0.0, f64::max);
+        let max_accel2 = self
+            .rates
+            .dvel
+            .par_iter()
+            .map(|a| a.length_squared())
+            .reduce(|| 0.0, f64::max);
         let s = &self.settings;
         stable_time_step(
             &s.time_step,
@@ -94,25 +113,34 @@ impl Solver {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let r = &self.rates;
-        (&mut p.pos, &mut p.vel, &mut p.rho, &mut b.sum_pos, &mut b.sum_vel, &mut b.sum_rho)
+        (
+            &mut p.pos,
+            &mut p.vel,
+            &mut p.rho,
+            &mut b.sum_pos,
+            &mut b.sum_vel,
+            &mut b.sum_rho,
+        )
             .into_par_iter()
             .zip((&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho).into_par_iter())
             .with_min_len(1024)
-            .for_each(|((pos, vel, rho, s_pos, s_vel, s_rho), (pos0, vel0, rho0, dvel, drho))| {
-                let k_pos = *vel;
-                if first {
-                    *s_pos = w * k_pos;
-                    *s_vel = w * *dvel;
-                    *s_rho = w * *drho;
-                } else {
-                    *s_pos += w * k_pos;
-                    *s_vel += w * *dvel;
-                    *s_rho += w * *drho;
-                }
-                *pos = bbox.wrap(*pos0 + a * k_pos);
-                *vel = *vel0 + a * *dvel;
-                *rho = *rho0 + a * *drho;
-            });
+            .for_each(
+                |((pos, vel, rho, s_pos, s_vel, s_rho), (pos0, vel0, rho0, dvel, drho))| {
+                    let k_pos = *vel;
+                    if first {
+                        *s_pos = w * k_pos;
+                        *s_vel = w * *dvel;
+                        *s_rho = w * *drho;
+                    } else {
+                        *s_pos += w * k_pos;
+                        *s_vel += w * *dvel;
+                        *s_rho += w * *drho;
+                    }
+                    *pos = bbox.wrap(*pos0 + a * k_pos);
+                    *vel = *vel0 + a * *dvel;
+                    *rho = *rho0 + a * *drho;
+                },
+            );
         for k in 0..b.ode_rates.len() {
             let term = w * b.ode_rates[k];
             b.sum_ode[k] = if first { term } else { b.sum_ode[k] + term };
@@ -125,13 +153,20 @@ impl Solver {
         let p = &mut self.particles;
         (&mut p.pos, &mut p.vel, &mut p.rho)
             .into_par_iter()
-            .zip((&b.pos0, &b.vel0, &b.rho0, &b.sum_pos, &b.sum_vel, &b.sum_rho).into_par_iter())
+            .zip(
+                (
+                    &b.pos0, &b.vel0, &b.rho0, &b.sum_pos, &b.sum_vel, &b.sum_rho,
+                )
+                    .into_par_iter(),
+            )
             .with_min_len(1024)
-            .for_each(|((pos, vel, rho), (pos0, vel0, rho0, s_pos, s_vel, s_rho))| {
-                *pos = bbox.wrap(*pos0 + c * *s_pos);
-                *vel = *vel0 + c * *s_vel;
-                *rho = *rho0 + c * *s_rho;
-            });
+            .for_each(
+                |((pos, vel, rho), (pos0, vel0, rho0, s_pos, s_vel, s_rho))| {
+                    *pos = bbox.wrap(*pos0 + c * *s_pos);
+                    *vel = *vel0 + c * *s_vel;
+                    *rho = *rho0 + c * *s_rho;
+                },
+            );
     }
 }
 

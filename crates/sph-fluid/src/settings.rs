@@ -22,6 +22,12 @@ pub struct FluidSettings {
     pub c0: f64,
     /// Tait exponent `γ` (Eq. 9).
     pub gamma: f64,
+    /// Background pressure `p_b`, Pa, added to Eq. 9 in the momentum
+    /// equation (0 in the paper). A uniform pressure exerts no force in the
+    /// continuum, but in SPH it keeps particles ordered in flows without a
+    /// free surface (Morris et al. 1997; Adami et al. 2013). Never use it
+    /// with a free surface, where it would push particles apart.
+    pub background_pressure: f64,
     /// Kinematic viscosity `ν`, m²/s (Eq. 10).
     pub nu: f64,
     /// Body force per unit mass, m/s².
@@ -34,6 +40,8 @@ pub struct FluidSettings {
     pub artificial_pressure: ArtificialPressure,
     /// Density re-initialisation, Eq. 7–8.
     pub density_filter: DensityFilter,
+    /// Optional particle shifting after each step (not in the paper; off).
+    pub shifting: Shifting,
     /// Time integrator.
     pub integrator: IntegratorKind,
     /// Time-step limits.
@@ -52,12 +60,14 @@ impl Default for FluidSettings {
             rho0: 1000.0,
             c0: 20.0,
             gamma: 7.0,
+            background_pressure: 0.0,
             nu: 1.0e-6,
             gravity: DVec2::new(0.0, -9.81),
             kernel: KernelKind::CubicSpline,
             viscosity: Viscosity::default(),
             artificial_pressure: ArtificialPressure::default(),
             density_filter: DensityFilter::default(),
+            shifting: Shifting::None,
             integrator: IntegratorKind::Rk4,
             time_step: TimeStepLimits::default(),
             neighbour_skin_over_h: 0.2,
@@ -96,7 +106,19 @@ impl FluidSettings {
             }
         }
         if !(self.nu.is_finite() && self.nu >= 0.0) {
-            return Err(("nu", format!("must be finite and non-negative, got {}", self.nu)));
+            return Err((
+                "nu",
+                format!("must be finite and non-negative, got {}", self.nu),
+            ));
+        }
+        if !(self.background_pressure.is_finite() && self.background_pressure >= 0.0) {
+            return Err((
+                "background_pressure",
+                format!(
+                    "must be finite and non-negative, got {}",
+                    self.background_pressure
+                ),
+            ));
         }
         if !self.gravity.is_finite() {
             return Err(("gravity", format!("must be finite, got {}", self.gravity)));
@@ -104,11 +126,22 @@ impl FluidSettings {
         if !(self.neighbour_skin_over_h.is_finite() && self.neighbour_skin_over_h >= 0.0) {
             return Err((
                 "neighbour_skin_over_h",
-                format!("must be finite and non-negative, got {}", self.neighbour_skin_over_h),
+                format!(
+                    "must be finite and non-negative, got {}",
+                    self.neighbour_skin_over_h
+                ),
             ));
         }
         self.viscosity.validate()?;
         self.artificial_pressure.validate()?;
+        if let Shifting::Lind { a } = self.shifting
+            && !(a.is_finite() && a >= 0.0)
+        {
+            return Err((
+                "shifting.a",
+                format!("must be finite and non-negative, got {a}"),
+            ));
+        }
         if let DensityFilter::Shepard { every: 0 } = self.density_filter {
             return Err(("density_filter.every", "must be at least 1".into()));
         }
@@ -143,10 +176,12 @@ impl Default for Viscosity {
 impl Viscosity {
     fn validate(&self) -> Result<(), (&'static str, String)> {
         match *self {
-            Viscosity::LoShao { eta_over_h } if !(eta_over_h.is_finite() && eta_over_h > 0.0) => Err((
-                "viscosity.eta_over_h",
-                format!("must be finite and positive, got {eta_over_h}"),
-            )),
+            Viscosity::LoShao { eta_over_h } if !(eta_over_h.is_finite() && eta_over_h > 0.0) => {
+                Err((
+                    "viscosity.eta_over_h",
+                    format!("must be finite and positive, got {eta_over_h}"),
+                ))
+            }
             Viscosity::Artificial { alpha } if !(alpha.is_finite() && alpha >= 0.0) => Err((
                 "viscosity.alpha",
                 format!("must be finite and non-negative, got {alpha}"),
@@ -185,7 +220,10 @@ impl Default for ArtificialPressure {
 impl ArtificialPressure {
     fn validate(&self) -> Result<(), (&'static str, String)> {
         if self.n < 1 {
-            return Err(("artificial_pressure.n", format!("must be at least 1, got {}", self.n)));
+            return Err((
+                "artificial_pressure.n",
+                format!("must be at least 1, got {}", self.n),
+            ));
         }
         for (name, v) in [
             ("artificial_pressure.eps_negative", self.eps_negative),
@@ -216,6 +254,25 @@ impl Default for DensityFilter {
     fn default() -> Self {
         DensityFilter::Shepard { every: 20 }
     }
+}
+
+/// Particle shifting, an optional regulariser of the particle arrangement.
+///
+/// The paper does not shift particles; this exists for flows without a free
+/// surface where plain WCSPH's particle disorder dominates the result (the
+/// Taylor–Green vortex, see `docs/validation.md`). It has no free-surface
+/// treatment: do not use it on flows with a free surface.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Shifting {
+    /// No shifting (the paper's scheme).
+    #[default]
+    None,
+    /// Lind et al. (2012): `δr = −A h U_max dt ∇C` after every step.
+    Lind {
+        /// The dimensionless coefficient `A` (Lind et al. suggest 1–6; 2 here).
+        a: f64,
+    },
 }
 
 /// The time integrator.
@@ -265,9 +322,10 @@ impl TimeStepLimits {
             }
         }
         match self.fixed {
-            Some(dt) if !(dt.is_finite() && dt > 0.0) => {
-                Err(("time_step.fixed", format!("must be finite and positive, got {dt}")))
-            }
+            Some(dt) if !(dt.is_finite() && dt > 0.0) => Err((
+                "time_step.fixed",
+                format!("must be finite and positive, got {dt}"),
+            )),
             _ => Ok(()),
         }
     }

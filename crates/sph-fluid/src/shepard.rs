@@ -24,23 +24,34 @@ pub fn shepard_densities(
     }
 }
 
-fn shepard_with<K: Kernel>(kernel: K, particles: &Particles, list: &NeighbourList, bbox: &GridBox, out: &mut Vec<f64>) {
+fn shepard_with<K: Kernel>(
+    kernel: K,
+    particles: &Particles,
+    list: &NeighbourList,
+    bbox: &GridBox,
+    out: &mut Vec<f64>,
+) {
     let (pos, rho, mass) = (&particles.pos, &particles.rho, &particles.mass);
     let support2 = kernel.support_radius().powi(2);
     let w0 = kernel.value(0.0);
     out.clear();
-    out.par_extend((0..particles.len()).into_par_iter().with_min_len(256).map(|i| {
-        let mut num = mass[i] * w0;
-        let mut den = mass[i] / rho[i] * w0;
-        for &j in list.neighbours(i) {
-            let j = j as usize;
-            let r2 = bbox.min_image(pos[i] - pos[j]).length_squared();
-            if r2 < support2 {
-                let w = kernel.value(r2.sqrt());
-                num += mass[j] * w;
-                den += mass[j] / rho[j] * w;
-            }
-        }
-        num / den
-    }));
+    out.par_extend(
+        (0..particles.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| {
+                let mut num = mass[i] * w0;
+                let mut den = mass[i] / rho[i] * w0;
+                for &j in list.neighbours(i) {
+                    let j = j as usize;
+                    let r2 = bbox.min_image(pos[i] - pos[j]).length_squared();
+                    if r2 < support2 {
+                        let w = kernel.value(r2.sqrt());
+                        num += mass[j] * w;
+                        den += mass[j] / rho[j] * w;
+                    }
+                }
+                num / den
+            }),
+    );
 }

@@ -5,8 +5,9 @@ use crate::neighbours::NeighbourCache;
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 use crate::rk4::Rk4Buffers;
 use crate::shepard::shepard_densities;
+use crate::shifting::shifting_displacements;
 use crate::timestep::TimeStep;
-use crate::{DensityFilter, FluidError, FluidSettings, Particles, Tait};
+use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{GridBox, NeighbourError};
@@ -38,15 +39,22 @@ pub struct Solver {
     pub(crate) clock: Clock,
     pub(crate) last_step: Option<TimeStep>,
     density_scratch: Vec<f64>,
+    shift_scratch: Vec<DVec2>,
 }
 
 impl Solver {
     /// A solver for `particles` inside `bbox` (which also sets periodicity).
-    pub fn new(settings: FluidSettings, bbox: GridBox, particles: Particles) -> Result<Self, FluidError> {
+    pub fn new(
+        settings: FluidSettings,
+        bbox: GridBox,
+        particles: Particles,
+    ) -> Result<Self, FluidError> {
         settings
             .validate()
             .map_err(|(field, reason)| FluidError::InvalidSetting { field, reason })?;
-        particles.check_lengths().map_err(FluidError::Inconsistent)?;
+        particles
+            .check_lengths()
+            .map_err(FluidError::Inconsistent)?;
         let h = settings.h();
         let neighbours = NeighbourCache::new(bbox, 2.0 * h, settings.neighbour_skin_over_h * h)?;
         let eos = Tait::new(settings.rho0, settings.c0, settings.gamma);
@@ -61,6 +69,7 @@ impl Solver {
             clock: Clock::default(),
             last_step: None,
             density_scratch: Vec::new(),
+            shift_scratch: Vec::new(),
         })
     }
 
@@ -79,6 +88,9 @@ impl Solver {
             && self.clock.step.is_multiple_of(u64::from(every))
         {
             self.apply_shepard_filter()?;
+        }
+        if let Shifting::Lind { a } = self.settings.shifting {
+            self.apply_shifting(a, ts.dt)?;
         }
         let (t, dt) = (self.clock.time, ts.dt);
         coupling
@@ -118,7 +130,8 @@ impl Solver {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
-        self.pressure.update(&self.particles.rho, &self.eos, &self.settings);
+        self.pressure
+            .update(&self.particles.rho, &self.eos, &self.settings);
         evaluate_fluid_rates(
             &self.settings,
             &self.particles,
@@ -157,6 +170,31 @@ impl Solver {
         Ok(())
     }
 
+    fn apply_shifting(&mut self, a: f64, dt: f64) -> Result<(), FluidError> {
+        if !self.neighbours.is_valid(&self.particles.pos) {
+            self.rebuild_neighbours()?;
+        }
+        let mut shift = std::mem::take(&mut self.shift_scratch);
+        shifting_displacements(
+            self.settings.kernel,
+            self.settings.h(),
+            a,
+            dt,
+            &self.particles,
+            self.neighbours.list(),
+            self.neighbours.bbox(),
+            &mut shift,
+        );
+        let bbox = *self.neighbours.bbox();
+        self.particles
+            .pos
+            .par_iter_mut()
+            .zip(shift.par_iter())
+            .for_each(|(p, d)| *p = bbox.wrap(*p + *d));
+        self.shift_scratch = shift;
+        Ok(())
+    }
+
     /// Fails on the lowest-indexed particle with a non-finite state or
     /// outside the box along a bounded axis.
     fn check_state(&self) -> Result<(), FluidError> {
@@ -167,7 +205,11 @@ impl Solver {
                 && (bbox.periodic_y || (bbox.min.y..=bbox.max.y).contains(&x.y))
         };
         let bad = (0..p.len()).into_par_iter().position_first(|i| {
-            !(p.pos[i].is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite() && p.rho[i] > 0.0 && inside(p.pos[i]))
+            !(p.pos[i].is_finite()
+                && p.vel[i].is_finite()
+                && p.rho[i].is_finite()
+                && p.rho[i] > 0.0
+                && inside(p.pos[i]))
         });
         let Some(i) = bad else { return Ok(()) };
         let (step, time, id, position) = (self.clock.step, self.clock.time, p.id[i], p.pos[i]);
@@ -178,15 +220,28 @@ impl Solver {
         } else if !(p.rho[i].is_finite() && p.rho[i] > 0.0) {
             "density"
         } else {
-            return Err(FluidError::LeftDomain { step, time, id, position });
+            return Err(FluidError::LeftDomain {
+                step,
+                time,
+                id,
+                position,
+            });
         };
-        Err(FluidError::NonFinite { step, time, id, field, position })
+        Err(FluidError::NonFinite {
+            step,
+            time,
+            id,
+            field,
+            position,
+        })
     }
 
     fn neighbour_error(&self, e: NeighbourError) -> FluidError {
         let (step, time) = (self.clock.step, self.clock.time);
         match e {
-            NeighbourError::OutsideBox { index, position, .. } => FluidError::LeftDomain {
+            NeighbourError::OutsideBox {
+                index, position, ..
+            } => FluidError::LeftDomain {
                 step,
                 time,
                 id: self.particles.id[index],
@@ -204,7 +259,11 @@ impl Solver {
     }
 
     fn hook_error(&self, source: crate::HookError) -> FluidError {
-        FluidError::Hook { step: self.clock.step, time: self.clock.time, source }
+        FluidError::Hook {
+            step: self.clock.step,
+            time: self.clock.time,
+            source,
+        }
     }
 
     /// The fluid particles.
@@ -231,7 +290,11 @@ impl Solver {
 
     /// The pressure of every particle from its current density (Eq. 9).
     pub fn pressures(&self) -> Vec<f64> {
-        self.particles.rho.par_iter().map(|&rho| self.eos.pressure(rho)).collect()
+        self.particles
+            .rho
+            .par_iter()
+            .map(|&rho| self.eos.pressure(rho))
+            .collect()
     }
 
     /// Time, steps and evaluations.

@@ -30,10 +30,25 @@ pub fn stable_time_step(
     external: f64,
 ) -> TimeStep {
     let acoustic = limits.cfl * h / (c0 + max_speed);
-    let force = if max_accel > 0.0 { limits.force * (h / max_accel).sqrt() } else { f64::INFINITY };
-    let viscous = if nu > 0.0 { limits.viscous * h * h / nu } else { f64::INFINITY };
-    let dt = limits.fixed.unwrap_or(acoustic.min(force).min(viscous).min(external));
-    TimeStep { dt, acoustic, force, viscous }
+    let force = if max_accel > 0.0 {
+        limits.force * (h / max_accel).sqrt()
+    } else {
+        f64::INFINITY
+    };
+    let viscous = if nu > 0.0 {
+        limits.viscous * h * h / nu
+    } else {
+        f64::INFINITY
+    };
+    let dt = limits
+        .fixed
+        .unwrap_or(acoustic.min(force).min(viscous).min(external));
+    TimeStep {
+        dt,
+        acoustic,
+        force,
+        viscous,
+    }
 }
 
 #[cfg(test)]
@@ -49,7 +64,13 @@ mod tests {
         assert_eq!(ts.dt, 0.25 * (0.01f64 / 1.0e4).sqrt());
         let ts = stable_time_step(&limits, 0.01, 20.0, 0.0, 0.0, 1.0, f64::INFINITY);
         assert_eq!(ts.dt, 0.125 * 1e-4);
-        let fixed = TimeStepLimits { fixed: Some(1e-5), ..limits };
-        assert_eq!(stable_time_step(&fixed, 0.01, 20.0, 0.0, 0.0, 1e-6, 1e-9).dt, 1e-5);
+        let fixed = TimeStepLimits {
+            fixed: Some(1e-5),
+            ..limits
+        };
+        assert_eq!(
+            stable_time_step(&fixed, 0.01, 20.0, 0.0, 0.0, 1e-6, 1e-9).dt,
+            1e-5
+        );
     }
 }

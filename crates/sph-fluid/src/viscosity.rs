@@ -44,7 +44,8 @@ impl ViscousTerm for LoShao {
         let mu_i = p.rho_i * self.nu;
         let mu_j = p.rho_j * self.nu;
         let rho_sum = p.rho_i + p.rho_j;
-        let coeff = p.m_j * 4.0 * (mu_i + mu_j) / (rho_sum * rho_sum) * p.r_ij.dot(p.grad_w) / (p.r2 + self.eta2);
+        let coeff = p.m_j * 4.0 * (mu_i + mu_j) / (rho_sum * rho_sum) * p.r_ij.dot(p.grad_w)
+            / (p.r2 + self.eta2);
         p.u_ij * coeff
     }
 }
@@ -98,13 +99,31 @@ mod tests {
     #[test]
     fn both_models_oppose_the_relative_velocity_of_approach() {
         let approaching = DVec2::new(-1.0, 0.0);
-        let ls = LoShao { nu: 1e-6, eta2: 1e-6 };
-        let av = ArtificialViscosity { alpha: 0.1, c0: 20.0, h: 0.0133, eta2: 1e-6 };
+        let ls = LoShao {
+            nu: 1e-6,
+            eta2: 1e-6,
+        };
+        let av = ArtificialViscosity {
+            alpha: 0.1,
+            c0: 20.0,
+            h: 0.0133,
+            eta2: 1e-6,
+        };
         for a in [ls.pair(&pair(approaching)), av.pair(&pair(approaching))] {
-            assert!(a.dot(approaching) < 0.0, "{a} does not oppose {approaching}");
+            assert!(
+                a.dot(approaching) < 0.0,
+                "{a} does not oppose {approaching}"
+            );
         }
-        assert_eq!(av.pair(&pair(-approaching)), DVec2::ZERO, "no artificial viscosity when separating");
+        assert_eq!(
+            av.pair(&pair(-approaching)),
+            DVec2::ZERO,
+            "no artificial viscosity when separating"
+        );
         let shear = DVec2::new(0.0, 1.0);
-        assert!(ls.pair(&pair(shear)).dot(shear) < 0.0, "Lo–Shao damps shear");
+        assert!(
+            ls.pair(&pair(shear)).dot(shear) < 0.0,
+            "Lo–Shao damps shear"
+        );
     }
 }

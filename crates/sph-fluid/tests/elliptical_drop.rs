@@ -17,12 +17,17 @@ const T_END: f64 = 0.008;
 fn analytic_semi_axes(t_end: f64) -> (f64, f64) {
     let f = |y: [f64; 3]| {
         let [a, b, big_a] = y;
-        [-big_a * a, big_a * b, big_a * big_a * (a * a - b * b) / (a * a + b * b)]
+        [
+            -big_a * a,
+            big_a * b,
+            big_a * big_a * (a * a - b * b) / (a * a + b * b),
+        ]
     };
     let n = 100_000;
     let dt = t_end / n as f64;
     let mut y = [1.0, 1.0, A0];
-    let add = |y: [f64; 3], k: [f64; 3], s: f64| [y[0] + s * k[0], y[1] + s * k[1], y[2] + s * k[2]];
+    let add =
+        |y: [f64; 3], k: [f64; 3], s: f64| [y[0] + s * k[0], y[1] + s * k[1], y[2] + s * k[2]];
     for _ in 0..n {
         let k1 = f(y);
         let k2 = f(add(y, k1, 0.5 * dt));
@@ -60,7 +65,10 @@ fn elliptical_drop_semi_axes_match_theory_within_one_percent() {
         ..FluidSettings::default()
     };
     let pos = common::disc(1.0, dx);
-    let vel = pos.iter().map(|p| DVec2::new(-A0 * p.x, A0 * p.y)).collect();
+    let vel = pos
+        .iter()
+        .map(|p| DVec2::new(-A0 * p.x, A0 * p.y))
+        .collect();
     let particles = Particles::uniform(pos, vel, settings.rho0, settings.particle_mass());
     let mass0 = particles.mass.clone();
     let (a_init, b_init) = moment_semi_axes(&particles.pos);
@@ -80,7 +88,10 @@ fn elliptical_drop_semi_axes_match_theory_within_one_percent() {
         100.0 * err_a,
         100.0 * err_b
     );
-    assert!(err_a < 0.01 && err_b < 0.01, "semi-axis errors {err_a:.4}, {err_b:.4} exceed 1%");
+    assert!(
+        err_a < 0.01 && err_b < 0.01,
+        "semi-axis errors {err_a:.4}, {err_b:.4} exceed 1%"
+    );
     // Mass: particle masses are constants of the method, so the total is exact.
     let mut by_id = vec![0.0; mass0.len()];
     for (&id, &m) in solver.particles().id.iter().zip(&solver.particles().mass) {
