@@ -15,6 +15,7 @@
 //! It stands on [`sph_kernels`] and names no crate above it; boundaries,
 //! bodies and sponges take part through the [`Coupling`] trait.
 
+pub mod analytic;
 pub mod artificial_pressure;
 pub mod continuity;
 mod eos;

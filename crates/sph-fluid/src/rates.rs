@@ -180,13 +180,17 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
                     continue;
                 }
                 let r = r2.sqrt();
-                let grad_w = kernel.gradient(r_ij, r);
+                let (w, dw) = kernel.value_and_derivative(r);
+                let grad_w = if r > 0.0 {
+                    r_ij * (dw / r)
+                } else {
+                    DVec2::ZERO
+                };
                 let u_ij = ui - vel[j];
                 let m_j = mass[j];
                 drho_i += continuity_pair(m_j, u_ij, grad_w);
                 let artificial = if c.artificial {
-                    (r_i + pressure.r_art[j])
-                        * artificial_pressure_factor(kernel.value(r), c.inv_w_dx, c.n)
+                    (r_i + pressure.r_art[j]) * artificial_pressure_factor(w, c.inv_w_dx, c.n)
                 } else {
                     0.0
                 };

@@ -60,8 +60,8 @@ mod tests {
         let limits = TimeStepLimits::default();
         let ts = stable_time_step(&limits, 0.01, 20.0, 0.0, 0.0, 1e-6, f64::INFINITY);
         assert_eq!(ts.dt, 0.25 * 0.01 / 20.0);
-        let ts = stable_time_step(&limits, 0.01, 20.0, 0.0, 1.0e4, 1e-6, f64::INFINITY);
-        assert_eq!(ts.dt, 0.25 * (0.01f64 / 1.0e4).sqrt());
+        let ts = stable_time_step(&limits, 0.01, 20.0, 0.0, 1.0e6, 1e-6, f64::INFINITY);
+        assert_eq!(ts.dt, 0.25 * (0.01f64 / 1.0e6).sqrt());
         let ts = stable_time_step(&limits, 0.01, 20.0, 0.0, 0.0, 1.0, f64::INFINITY);
         assert_eq!(ts.dt, 0.125 * 1e-4);
         let fixed = TimeStepLimits {

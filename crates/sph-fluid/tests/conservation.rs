@@ -8,7 +8,7 @@ use sph_fluid::{FluidSettings, Particles, Solver};
 /// A jittered 24 × 24 block with random velocities of order 1 m/s.
 fn random_block(settings: &FluidSettings) -> Particles {
     let dx = settings.dx;
-    let pos: Vec<DVec2> = common::square(24, dx)
+    let pos: Vec<DVec2> = sph_fluid::analytic::square_lattice(24, dx)
         .into_iter()
         .enumerate()
         .map(|(k, p)| {

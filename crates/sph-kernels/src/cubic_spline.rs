@@ -78,4 +78,21 @@ impl Kernel for CubicSpline {
     fn derivative(&self, r: f64) -> f64 {
         self.alpha_d * self.inv_h * Self::shape_derivative(r * self.inv_h)
     }
+
+    #[inline]
+    fn value_and_derivative(&self, r: f64) -> (f64, f64) {
+        let q = r * self.inv_h;
+        let (w, dw) = if q < 1.0 {
+            (
+                1.0 - 1.5 * q * q + 0.75 * q * q * q,
+                -3.0 * q + 2.25 * q * q,
+            )
+        } else if q < 2.0 {
+            let t = 2.0 - q;
+            (0.25 * t * t * t, -0.75 * t * t)
+        } else {
+            (0.0, 0.0)
+        };
+        (self.alpha_d * w, self.alpha_d * self.inv_h * dw)
+    }
 }

@@ -67,12 +67,10 @@ impl GridBox {
     #[inline]
     pub fn min_image(&self, mut d: DVec2) -> DVec2 {
         if self.periodic_x {
-            let l = self.max.x - self.min.x;
-            d.x -= l * (d.x / l).round();
+            d.x = min_image_1d(d.x, self.max.x - self.min.x);
         }
         if self.periodic_y {
-            let l = self.max.y - self.min.y;
-            d.y -= l * (d.y / l).round();
+            d.y = min_image_1d(d.y, self.max.y - self.min.y);
         }
         d
     }
@@ -87,6 +85,32 @@ impl GridBox {
             p.y = wrap_into(p.y, self.min.y, self.max.y);
         }
         p
+    }
+}
+
+/// The shortest image of a separation `d` along an axis of period `l`.
+///
+/// Positions in a periodic box are kept wrapped, so `|d| < l` and one
+/// conditional shift suffices; this avoids `f64::round`, which is a library
+/// call on baseline x86-64 and dominated the pair loop. Anything farther
+/// (an unwrapped query point) takes the general path.
+#[inline]
+fn min_image_1d(d: f64, l: f64) -> f64 {
+    let half = 0.5 * l;
+    if d > half {
+        if d <= l + half {
+            d - l
+        } else {
+            d - l * (d / l).round()
+        }
+    } else if d < -half {
+        if d >= -l - half {
+            d + l
+        } else {
+            d - l * (d / l).round()
+        }
+    } else {
+        d
     }
 }
 
@@ -109,6 +133,16 @@ mod tests {
         let d = b.min_image(DVec2::new(1.9, 0.9));
         assert!((d.x - (-0.1)).abs() < 1e-12);
         assert_eq!(d.y, 0.9, "y is not periodic");
+        // Far images, as for an unwrapped query point, take the general path.
+        let far = b.min_image(DVec2::new(7.3, 0.0));
+        assert!((far.x - (-0.7)).abs() < 1e-12, "{far}");
+        let far = b.min_image(DVec2::new(-5.1, 0.0));
+        assert!((far.x - (-1.1 + 2.0)).abs() < 1e-12, "{far}");
+        assert_eq!(
+            b.min_image(DVec2::new(1.0, 0.0)).x.abs(),
+            1.0,
+            "exactly half a period"
+        );
     }
 
     #[test]

@@ -33,6 +33,12 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug {
             DVec2::ZERO
         }
     }
+
+    /// `(W(r), dW/dr)` together; kernels override it to share the work.
+    #[inline]
+    fn value_and_derivative(&self, r: f64) -> (f64, f64) {
+        (self.value(r), self.derivative(r))
+    }
 }
 
 /// The 2D kernels a case file can name.

@@ -71,4 +71,18 @@ impl Kernel for WendlandC2 {
     fn derivative(&self, r: f64) -> f64 {
         self.alpha_d * self.inv_h * Self::shape_derivative(r * self.inv_h)
     }
+
+    #[inline]
+    fn value_and_derivative(&self, r: f64) -> (f64, f64) {
+        let q = r * self.inv_h;
+        if q >= 2.0 {
+            return (0.0, 0.0);
+        }
+        let t = 1.0 - 0.5 * q;
+        let t3 = t * t * t;
+        (
+            self.alpha_d * t3 * t * (2.0 * q + 1.0),
+            self.alpha_d * self.inv_h * (-5.0 * q * t3),
+        )
+    }
 }

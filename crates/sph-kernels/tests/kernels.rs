@@ -121,6 +121,19 @@ fn check_gradient<K: Kernel>(k: &K) {
         );
     }
     assert_eq!(k.gradient(DVec2::ZERO, 0.0), DVec2::ZERO, "no self-force");
+    // The fused evaluation agrees with the separate ones.
+    for n in 0..=250 {
+        let r = 0.01 * n as f64 * H;
+        let (w, dw) = k.value_and_derivative(r);
+        assert!(
+            (w - k.value(r)).abs() <= 1e-12 * k.value(0.0),
+            "{k:?}: W({r})"
+        );
+        assert!(
+            (dw - k.derivative(r)).abs() <= 1e-12 * scale,
+            "{k:?}: W′({r})"
+        );
+    }
 }
 
 #[test]
