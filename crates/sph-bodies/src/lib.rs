@@ -1,10 +1,35 @@
 //! # sph-bodies
 //!
 //! Walls and rigid bodies made of boundary particles (paper Section 3,
-//! Eq. 11–18): the Monaghan–Kajtar repulsive force (Eq. 14), the paper's
-//! modified force (Eq. 17–18), forces and torques on bodies (Eq. 13) and
-//! rigid-body motion with 1 or 3 degrees of freedom (Eq. 11–12).
+//! Eq. 11–18):
 //!
-//! It stands on [`sph_fluid`] and couples to it through the fluid's hooks.
+//! | piece | where |
+//! |---|---|
+//! | Monaghan–Kajtar repulsion, Eq. 14 | [`force_law::repulsion_eq14`] |
+//! | 1D Wendland quintic, Eq. 15 | [`sph_fluid::kernels::WendlandQuintic1D`] |
+//! | modified force, Eq. 17–18 | [`force_law::inertial_term_eq17`], [`ForceLaw::alpha_xy`] |
+//! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
+//! | rigid-body motion, Eq. 11–12 | [`RigidBody::accelerations`] |
+//! | pressure on a body (Section 4.2) | [`gauge::pressure_at`] |
+//!
+//! [`Bodies`] implements the fluid's [`sph_fluid::Coupling`], so walls, bodies
+//! and fluid advance together in the same RK4 stages.
+
+mod bodies;
+mod body;
+mod boundary;
+mod error;
+pub mod force_law;
+pub mod gauge;
+mod geometry;
+mod settings;
+
+pub use bodies::{Bodies, BodySpec};
+pub use body::{BodyState, Dof, Motion, RigidBody, SinusoidalMotion};
+pub use boundary::{BoundaryParticles, rotate};
+pub use error::BodyError;
+pub use force_law::ForceLaw;
+pub use geometry::{Shape, lattice_in_box, polyline_points};
+pub use settings::BoundarySettings;
 
 pub use sph_fluid as fluid;

@@ -1,0 +1,416 @@
+//! Walls and bodies as one coupling to the fluid: the forces of Eq. 13–18 at
+//! every stage, and the rigid-body ODEs of Eq. 11–12 in the same RK4 stages.
+
+use crate::boundary::{BoundaryParticles, rotate};
+use crate::force_law::{SolidFluidPair, solid_acceleration};
+use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
+use glam::DVec2;
+use rayon::prelude::*;
+use sph_fluid::kernels::{
+    CubicSpline, Kernel, KernelKind, Permutation, WendlandC2, WendlandQuintic1D,
+};
+use sph_fluid::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
+use sph_fluid::{Coupling, FluidRates, FluidSettings, HookError, Stage, Viscosity};
+
+/// How to build one wall or body.
+#[derive(Debug, Clone)]
+pub struct BodySpec {
+    /// Name, for probes and messages.
+    pub name: String,
+    /// Outline in metres.
+    pub shape: Shape,
+    /// Degrees of freedom.
+    pub dof: Dof,
+    /// Force law against the fluid.
+    pub force_law: ForceLaw,
+    /// Mass per metre of span (ignored for fixed and prescribed bodies).
+    pub mass: f64,
+    /// Moment of inertia about the centre of gravity (roll and free bodies).
+    pub inertia: f64,
+    /// Centre of gravity; the outline's centroid if `None`.
+    pub cog: Option<DVec2>,
+    /// Initial velocity of the centre of gravity.
+    pub velocity: DVec2,
+    /// Initial angular velocity.
+    pub omega: f64,
+}
+
+impl BodySpec {
+    /// A fixed wall along `shape`, with the given force law.
+    pub fn wall(name: &str, shape: Shape, force_law: ForceLaw) -> Self {
+        Self {
+            name: name.into(),
+            shape,
+            dof: Dof::Fixed,
+            force_law,
+            mass: 0.0,
+            inertia: 0.0,
+            cog: None,
+            velocity: DVec2::ZERO,
+            omega: 0.0,
+        }
+    }
+}
+
+/// Per-solid-particle result of one evaluation: its force from the fluid and
+/// the accelerations it gives its fluid neighbours.
+#[derive(Debug, Default)]
+struct SolidContribution {
+    force: DVec2,
+    on_fluid: Vec<(u32, DVec2)>,
+}
+
+/// Every wall and body of a case, coupled to the fluid.
+#[derive(Debug, Clone)]
+pub struct Bodies {
+    settings: BoundarySettings,
+    bodies: Vec<RigidBody>,
+    particles: BoundaryParticles,
+    gravity: DVec2,
+    /// The fluid's total accelerations at the last evaluation: the paper's
+    /// `a_i` in Eq. 17 (see `docs/bodies.md`).
+    last_accel: Vec<DVec2>,
+}
+
+impl Bodies {
+    /// Builds the boundary particles of every body at spacing `dx/β`.
+    pub fn new(
+        settings: BoundarySettings,
+        fluid: &FluidSettings,
+        specs: Vec<BodySpec>,
+    ) -> Result<Self, BodyError> {
+        settings
+            .validate()
+            .map_err(|(field, reason)| BodyError::InvalidSetting { field, reason })?;
+        let ds = fluid.dx / settings.beta;
+        // m_b = ρ0 dx²/β: the fluid that one solid spacing of wall displaces
+        // over one fluid layer (docs/bodies.md).
+        let m_b = fluid.rho0 * fluid.dx * fluid.dx / settings.beta;
+        let mut particles = BoundaryParticles::default();
+        let mut bodies = Vec::with_capacity(specs.len());
+        for (k, spec) in specs.into_iter().enumerate() {
+            spec.shape
+                .validate()
+                .map_err(|reason| BodyError::InvalidShape {
+                    body: spec.name.clone(),
+                    reason,
+                })?;
+            spec.force_law
+                .validate()
+                .map_err(|reason| BodyError::InvalidBody {
+                    body: spec.name.clone(),
+                    reason,
+                })?;
+            if spec.dof.is_dynamic() && !(spec.mass.is_finite() && spec.mass > 0.0) {
+                return Err(BodyError::InvalidBody {
+                    body: spec.name,
+                    reason: format!("a moving body needs a positive mass, got {}", spec.mass),
+                });
+            }
+            if matches!(spec.dof, Dof::Roll | Dof::Free)
+                && !(spec.inertia.is_finite() && spec.inertia > 0.0)
+            {
+                return Err(BodyError::InvalidBody {
+                    body: spec.name,
+                    reason: format!(
+                        "a rotating body needs a positive inertia, got {}",
+                        spec.inertia
+                    ),
+                });
+            }
+            let points = spec.shape.boundary_points(ds);
+            let cog = spec
+                .cog
+                .unwrap_or_else(|| match spec.shape.area_centroid() {
+                    Some((_, c)) => c,
+                    None => points.iter().copied().sum::<DVec2>() / points.len() as f64,
+                });
+            let start = particles.len();
+            for p in points {
+                particles.pos.push(p);
+                particles.vel.push(DVec2::ZERO);
+                particles.local.push(p - cog);
+                particles.body.push(k as u32);
+                particles.mass.push(m_b);
+            }
+            let (vel, omega) = match spec.dof {
+                Dof::Fixed | Dof::Prescribed(_) => (DVec2::ZERO, 0.0),
+                Dof::Heave => (DVec2::new(0.0, spec.velocity.y), 0.0),
+                Dof::Roll => (DVec2::ZERO, spec.omega),
+                Dof::Free => (spec.velocity, spec.omega),
+            };
+            bodies.push(RigidBody::new(
+                spec.name,
+                spec.mass,
+                spec.inertia,
+                spec.dof,
+                spec.force_law,
+                BodyState {
+                    cog,
+                    angle: 0.0,
+                    vel,
+                    omega,
+                },
+                start..particles.len(),
+            ));
+        }
+        let mut this = Self {
+            settings,
+            bodies,
+            particles,
+            gravity: fluid.gravity,
+            last_accel: Vec::new(),
+        };
+        this.place_prescribed(0.0);
+        this.place_particles();
+        Ok(this)
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[RigidBody] {
+        &self.bodies
+    }
+
+    /// A body by name.
+    pub fn body(&self, name: &str) -> Option<&RigidBody> {
+        self.bodies.iter().find(|b| b.name == name)
+    }
+
+    /// The boundary particles.
+    pub fn particles(&self) -> &BoundaryParticles {
+        &self.particles
+    }
+
+    /// The boundary settings.
+    pub fn settings(&self) -> &BoundarySettings {
+        &self.settings
+    }
+
+    /// Total linear momentum of the dynamic bodies, `Σ M V_g`.
+    pub fn momentum(&self) -> DVec2 {
+        self.bodies
+            .iter()
+            .filter(|b| b.dof.is_dynamic())
+            .map(|b| b.mass * b.state.vel)
+            .sum()
+    }
+
+    fn place_prescribed(&mut self, t: f64) {
+        for body in &mut self.bodies {
+            if let Dof::Prescribed(motion) = &body.dof {
+                body.state = motion.state(t, body.cog0);
+            }
+        }
+    }
+
+    /// Moves every moving body's particles to its current state.
+    fn place_particles(&mut self) {
+        let p = &mut self.particles;
+        for body in &self.bodies {
+            if matches!(body.dof, Dof::Fixed) {
+                continue;
+            }
+            let s = body.state;
+            for k in body.particles.clone() {
+                let arm = rotate(p.local[k], s.angle);
+                p.pos[k] = s.cog + arm;
+                p.vel[k] = s.vel + s.omega * arm.perp();
+            }
+        }
+    }
+
+    fn interact<K: Kernel, V: ViscousTerm>(
+        &self,
+        kernel: K,
+        visc: V,
+        stage: &Stage<'_>,
+        a_fluid: &[DVec2],
+    ) -> Vec<SolidContribution> {
+        let fluid = stage.particles;
+        let k1d = WendlandQuintic1D::new(kernel.h());
+        let support = kernel.support_radius();
+        let (alpha, beta, dx, g, rho0) = (
+            self.settings.alpha,
+            self.settings.beta,
+            stage.settings.dx,
+            self.gravity,
+            stage.settings.rho0,
+        );
+        let sp = &self.particles;
+        (0..sp.len())
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|b| {
+                let law = self.bodies[sp.body[b] as usize].force_law;
+                let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
+                let mut out = SolidContribution::default();
+                stage
+                    .grid
+                    .for_each_within(&fluid.pos, x_b, support, |i, r_bi, r| {
+                        let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
+                        let (w, dw) = kernel.value_and_derivative(r);
+                        let pair = SolidFluidPair {
+                            r_bi,
+                            r,
+                            k: k1d.value(r),
+                            w,
+                            m_i,
+                            rho_i,
+                            m_b,
+                            a_i: a_fluid[i],
+                        };
+                        let f_bi = solid_acceleration(law, alpha, beta, dx, g, &pair);
+                        // ∇_i W_ib with r_ib = −r_bi; Lo–Shao with the wall's own velocity.
+                        let grad_w = if r > 0.0 {
+                            -r_bi * (dw / r)
+                        } else {
+                            DVec2::ZERO
+                        };
+                        let viscous = visc.pair(&ViscousPair {
+                            m_j: m_b,
+                            rho_i,
+                            rho_j: rho0,
+                            r_ij: -r_bi,
+                            r2: r * r,
+                            u_ij: fluid.vel[i] - u_b,
+                            grad_w,
+                        });
+                        out.force += m_b * f_bi - m_i * viscous;
+                        out.on_fluid.push((i as u32, -(m_b / m_i) * f_bi + viscous));
+                    });
+                out
+            })
+            .collect()
+    }
+}
+
+impl Coupling for Bodies {
+    fn ode_len(&self) -> usize {
+        6 * self.bodies.iter().filter(|b| b.dof.is_dynamic()).count()
+    }
+
+    fn read_ode(&self, y: &mut [f64]) {
+        for (body, y) in self
+            .bodies
+            .iter()
+            .filter(|b| b.dof.is_dynamic())
+            .zip(y.chunks_exact_mut(6))
+        {
+            let s = body.state;
+            y.copy_from_slice(&[s.cog.x, s.cog.y, s.angle, s.vel.x, s.vel.y, s.omega]);
+        }
+    }
+
+    fn write_ode(&mut self, t: f64, y: &[f64]) {
+        for (body, y) in self
+            .bodies
+            .iter_mut()
+            .filter(|b| b.dof.is_dynamic())
+            .zip(y.chunks_exact(6))
+        {
+            body.state = BodyState {
+                cog: DVec2::new(y[0], y[1]),
+                angle: y[2],
+                vel: DVec2::new(y[3], y[4]),
+                omega: y[5],
+            };
+        }
+        self.place_prescribed(t);
+        self.place_particles();
+    }
+
+    fn stage_rates(
+        &mut self,
+        stage: &Stage<'_>,
+        rates: &mut FluidRates,
+        ode_rates: &mut [f64],
+    ) -> Result<(), HookError> {
+        let n = stage.particles.len();
+        // a_i for Eq. 17: the total acceleration at the previous evaluation,
+        // or the fluid-only one at the very first.
+        if self.last_accel.len() != n {
+            self.last_accel = rates.dvel.clone();
+        }
+        let a_fluid = std::mem::take(&mut self.last_accel);
+        let s = stage.settings;
+        let h = s.h();
+        let contributions = match (s.kernel, s.viscosity) {
+            (KernelKind::CubicSpline, Viscosity::LoShao { eta_over_h }) => self.interact(
+                CubicSpline::new(h),
+                LoShao {
+                    nu: s.nu,
+                    eta2: (eta_over_h * h).powi(2),
+                },
+                stage,
+                &a_fluid,
+            ),
+            (KernelKind::WendlandC2, Viscosity::LoShao { eta_over_h }) => self.interact(
+                WendlandC2::new(h),
+                LoShao {
+                    nu: s.nu,
+                    eta2: (eta_over_h * h).powi(2),
+                },
+                stage,
+                &a_fluid,
+            ),
+            (KernelKind::CubicSpline, Viscosity::Artificial { alpha }) => self.interact(
+                CubicSpline::new(h),
+                ArtificialViscosity {
+                    alpha,
+                    c0: s.c0,
+                    h,
+                    eta2: 0.01 * h * h,
+                },
+                stage,
+                &a_fluid,
+            ),
+            (KernelKind::WendlandC2, Viscosity::Artificial { alpha }) => self.interact(
+                WendlandC2::new(h),
+                ArtificialViscosity {
+                    alpha,
+                    c0: s.c0,
+                    h,
+                    eta2: 0.01 * h * h,
+                },
+                stage,
+                &a_fluid,
+            ),
+        };
+        // Scatter to the fluid and reduce per body, both in a fixed order.
+        for c in &contributions {
+            for &(i, a) in &c.on_fluid {
+                rates.dvel[i as usize] += a;
+            }
+        }
+        for body in &mut self.bodies {
+            let (mut force, mut torque) = (DVec2::ZERO, 0.0);
+            for b in body.particles.clone() {
+                let f = contributions[b].force;
+                force += f;
+                torque += (self.particles.pos[b] - body.state.cog).perp_dot(f);
+            }
+            body.record_stage_load(stage.index, force, torque);
+        }
+        for (body, dy) in self
+            .bodies
+            .iter()
+            .filter(|b| b.dof.is_dynamic())
+            .zip(ode_rates.chunks_exact_mut(6))
+        {
+            let (accel, alpha) = body.accelerations(self.gravity);
+            let s = body.state;
+            dy.copy_from_slice(&[s.vel.x, s.vel.y, s.omega, accel.x, accel.y, alpha]);
+        }
+        self.last_accel = a_fluid;
+        self.last_accel.clear();
+        self.last_accel.extend_from_slice(&rates.dvel);
+        Ok(())
+    }
+
+    fn fluid_reordered(&mut self, perm: &Permutation) {
+        if self.last_accel.len() == perm.len() {
+            let mut scratch = Vec::new();
+            perm.apply(&mut self.last_accel, &mut scratch);
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! Rigid bodies and their degrees of freedom (Eq. 11–12).
+
+use crate::ForceLaw;
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+use std::sync::Arc;
+
+/// Position and velocity of a body's centre of gravity, and its rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct BodyState {
+    /// Centre of gravity, m.
+    pub cog: DVec2,
+    /// Rotation from the reference outline, rad (anticlockwise).
+    pub angle: f64,
+    /// Velocity of the centre of gravity, m/s.
+    pub vel: DVec2,
+    /// Angular velocity, rad/s.
+    pub omega: f64,
+}
+
+/// A motion given as a function of time: the wave paddle, a forced oscillation.
+pub trait Motion: Send + Sync + std::fmt::Debug {
+    /// The body's state at time `t`; `cog0` is its initial centre of gravity.
+    fn state(&self, t: f64, cog0: DVec2) -> BodyState;
+}
+
+/// `x(t) = x0 + A sin(ωt + φ)`: a translation along `amplitude`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidalMotion {
+    /// Displacement amplitude vector, m.
+    pub amplitude: DVec2,
+    /// Period, s.
+    pub period: f64,
+    /// Phase, rad.
+    pub phase: f64,
+}
+
+impl Motion for SinusoidalMotion {
+    fn state(&self, t: f64, cog0: DVec2) -> BodyState {
+        let w = 2.0 * std::f64::consts::PI / self.period;
+        let arg = w * t + self.phase;
+        BodyState {
+            cog: cog0 + self.amplitude * (arg.sin() - self.phase.sin()),
+            angle: 0.0,
+            vel: self.amplitude * (w * arg.cos()),
+            omega: 0.0,
+        }
+    }
+}
+
+/// A body's degrees of freedom.
+#[derive(Debug, Clone)]
+pub enum Dof {
+    /// Does not move (walls, piles).
+    Fixed,
+    /// Moves as given; feels the fluid but is not pushed by it (a paddle).
+    Prescribed(Arc<dyn Motion>),
+    /// Vertical translation only (the wedge, the pile-supported breakwater).
+    Heave,
+    /// Rotation about a fixed axis through the centre of gravity (the barge).
+    Roll,
+    /// Surge, heave and pitch.
+    Free,
+}
+
+impl Dof {
+    /// Integrated with the fluid as ODE state.
+    pub fn is_dynamic(&self) -> bool {
+        matches!(self, Dof::Heave | Dof::Roll | Dof::Free)
+    }
+
+    /// Masks an acceleration and angular acceleration to the free directions.
+    pub fn mask(&self, accel: DVec2, alpha: f64) -> (DVec2, f64) {
+        match self {
+            Dof::Fixed | Dof::Prescribed(_) => (DVec2::ZERO, 0.0),
+            Dof::Heave => (DVec2::new(0.0, accel.y), 0.0),
+            Dof::Roll => (DVec2::ZERO, alpha),
+            Dof::Free => (accel, alpha),
+        }
+    }
+}
+
+/// A rigid body (or wall) made of boundary particles.
+#[derive(Debug, Clone)]
+pub struct RigidBody {
+    /// Name, for probes and messages.
+    pub name: String,
+    /// Mass per metre of span, kg/m.
+    pub mass: f64,
+    /// Moment of inertia about the centre of gravity, kg m²/m.
+    pub inertia: f64,
+    /// Degrees of freedom.
+    pub dof: Dof,
+    /// Force law against the fluid.
+    pub force_law: ForceLaw,
+    /// Current state.
+    pub state: BodyState,
+    /// Initial centre of gravity (the reference of a prescribed motion).
+    pub cog0: DVec2,
+    /// Its boundary particles, as a range of the boundary arrays.
+    pub particles: Range<usize>,
+    /// Hydrodynamic force (Eq. 13) at the last evaluation (one RK4 stage).
+    pub fluid_force: DVec2,
+    /// Torque about the centre of gravity at the last evaluation.
+    pub fluid_torque: f64,
+    /// The force over the last complete step: the RK4-weighted mean of its
+    /// four stage forces, `(F1 + 2F2 + 2F3 + F4)/6`. This is the force that
+    /// changed the body's momentum (and, reversed, the fluid's) in that step,
+    /// so it is the one to report; a single stage's force can be biased.
+    pub step_force: DVec2,
+    /// The RK4-weighted torque over the last complete step.
+    pub step_torque: f64,
+    stage_force: DVec2,
+    stage_torque: f64,
+}
+
+/// RK4 weights of the four stages in the step's mean.
+const STAGE_WEIGHTS: [f64; 4] = [1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0];
+
+impl RigidBody {
+    /// A body at rest in `state` owning `particles`.
+    pub(crate) fn new(
+        name: String,
+        mass: f64,
+        inertia: f64,
+        dof: Dof,
+        force_law: ForceLaw,
+        state: BodyState,
+        particles: Range<usize>,
+    ) -> Self {
+        Self {
+            name,
+            mass,
+            inertia,
+            dof,
+            force_law,
+            cog0: state.cog,
+            state,
+            particles,
+            fluid_force: DVec2::ZERO,
+            fluid_torque: 0.0,
+            step_force: DVec2::ZERO,
+            step_torque: 0.0,
+            stage_force: DVec2::ZERO,
+            stage_torque: 0.0,
+        }
+    }
+
+    /// Records the force and torque of RK stage `stage` (0–3).
+    pub(crate) fn record_stage_load(&mut self, stage: usize, force: DVec2, torque: f64) {
+        self.fluid_force = force;
+        self.fluid_torque = torque;
+        let w = STAGE_WEIGHTS[stage.min(3)];
+        if stage == 0 {
+            self.stage_force = DVec2::ZERO;
+            self.stage_torque = 0.0;
+        }
+        self.stage_force += w * force;
+        self.stage_torque += w * torque;
+        if stage == 3 {
+            self.step_force = self.stage_force;
+            self.step_torque = self.stage_torque;
+        }
+    }
+
+    /// The body's acceleration and angular acceleration, Eq. 11–12, from the
+    /// fluid force and torque, masked to its degrees of freedom.
+    pub fn accelerations(&self, gravity: DVec2) -> (DVec2, f64) {
+        let accel = gravity + self.fluid_force / self.mass;
+        let alpha = if self.inertia > 0.0 {
+            self.fluid_torque / self.inertia
+        } else {
+            0.0
+        };
+        self.dof.mask(accel, alpha)
+    }
+}

@@ -1,0 +1,168 @@
+//! The fluid–solid force laws: Monaghan–Kajtar (Eq. 14) and the paper's
+//! modified force (Eq. 17–18).
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// Inside `(1 + GAP_FLOOR)·dx/β` of a solid particle the repulsion is held
+/// at its value there: the paper's `(|r| − dx/β)²` would otherwise reach
+/// zero (infinity) and then change sign.
+pub const GAP_FLOOR: f64 = 0.1;
+
+/// Which law a wall or body uses against the fluid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ForceLaw {
+    /// Monaghan & Kajtar (2009) as the paper writes it, Eq. 14.
+    Unmodified,
+    /// The paper's modified force, Eq. 17, with `α_x = φ α_y` (Eq. 18).
+    Modified {
+        /// `φ ≥ 1` (1.10 in all the paper's cases).
+        phi: f64,
+    },
+}
+
+impl Default for ForceLaw {
+    fn default() -> Self {
+        ForceLaw::Modified { phi: 1.10 }
+    }
+}
+
+impl ForceLaw {
+    /// The `(α_x, α_y)` multipliers of the Eq. 14 term for a base `α`.
+    pub fn alpha_xy(&self, alpha: f64) -> DVec2 {
+        match *self {
+            ForceLaw::Unmodified => DVec2::splat(alpha),
+            ForceLaw::Modified { phi } => DVec2::new(phi * alpha, alpha),
+        }
+    }
+
+    /// Checks `φ ≥ 1`.
+    pub fn validate(&self) -> Result<(), String> {
+        match *self {
+            ForceLaw::Modified { phi } if !(phi.is_finite() && phi >= 1.0) => {
+                Err(format!("phi must be finite and at least 1, got {phi}"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// What one solid–fluid pair needs for Eq. 14 and Eq. 17.
+#[derive(Debug, Clone, Copy)]
+pub struct SolidFluidPair {
+    /// `r_bi = r_b − r_i`, from the fluid particle to the solid particle.
+    pub r_bi: DVec2,
+    /// `|r_bi|`.
+    pub r: f64,
+    /// `K(|r_bi|/h)`, Eq. 15.
+    pub k: f64,
+    /// The 2D kernel `W_bi` (Eq. 6), for the modified term.
+    pub w: f64,
+    /// Fluid particle mass `m_i`.
+    pub m_i: f64,
+    /// Fluid particle density `ρ_i`.
+    pub rho_i: f64,
+    /// Solid particle mass `m_b`.
+    pub m_b: f64,
+    /// The fluid particle's acceleration `a_i` (Eq. 17).
+    pub a_i: DVec2,
+}
+
+/// The Eq. 14 term, per unit mass of the solid particle `b`, due to fluid
+/// particle `i`: `(α/β) r_bi/(|r_bi| − dx/β)² K(|r_bi|/h) 2m_i/(m_b + m_i)`,
+/// with a per-axis `α` (Eq. 18) and the gap floored at `GAP_FLOOR · dx/β`.
+///
+/// It pushes `b` away from `i`; coincident particles (`r = 0`) have no
+/// direction and get no force.
+#[inline]
+pub fn repulsion_eq14(alpha: DVec2, beta: f64, dx: f64, pair: &SolidFluidPair) -> DVec2 {
+    if pair.r <= 0.0 {
+        return DVec2::ZERO;
+    }
+    let ds = dx / beta;
+    let r_eff = pair.r.max((1.0 + GAP_FLOOR) * ds);
+    let gap = r_eff - ds;
+    let magnitude = r_eff / (gap * gap) * pair.k * 2.0 * pair.m_i / (pair.m_b + pair.m_i) / beta;
+    alpha * (pair.r_bi / pair.r) * magnitude
+}
+
+/// The paper's additional term of Eq. 17, per unit mass of `b`:
+/// `(b − a_i) W_bi m_i/ρ_i`, with `b` the body force per unit mass (gravity).
+#[inline]
+pub fn inertial_term_eq17(body_force: DVec2, pair: &SolidFluidPair) -> DVec2 {
+    (body_force - pair.a_i) * (pair.w * pair.m_i / pair.rho_i)
+}
+
+/// `f_bi` of the chosen law, per unit mass of the solid particle.
+#[inline]
+pub fn solid_acceleration(
+    law: ForceLaw,
+    alpha: f64,
+    beta: f64,
+    dx: f64,
+    body_force: DVec2,
+    pair: &SolidFluidPair,
+) -> DVec2 {
+    let repulsion = repulsion_eq14(law.alpha_xy(alpha), beta, dx, pair);
+    match law {
+        ForceLaw::Unmodified => repulsion,
+        ForceLaw::Modified { .. } => repulsion + inertial_term_eq17(body_force, pair),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair_at(r_bi: DVec2) -> SolidFluidPair {
+        SolidFluidPair {
+            r_bi,
+            r: r_bi.length(),
+            k: 0.5,
+            w: 100.0,
+            m_i: 0.1,
+            rho_i: 1000.0,
+            m_b: 0.05,
+            a_i: DVec2::ZERO,
+        }
+    }
+
+    /// Pushes the solid away from the fluid (so the fluid away from the
+    /// solid), is finite at and inside the barrier and never attracts.
+    #[test]
+    fn repulsion_is_finite_and_repulsive_everywhere() {
+        let (dx, beta) = (0.01, 2.0);
+        let ds = dx / beta;
+        let mut prev = f64::INFINITY;
+        for n in 0..=400 {
+            let r = ds * n as f64 / 100.0; // 0 to 4 ds, through the barrier
+            let r_bi = DVec2::new(0.6, 0.8) * r;
+            let f = repulsion_eq14(DVec2::splat(5.0), beta, dx, &pair_at(r_bi));
+            assert!(f.is_finite(), "not finite at r = {r}");
+            if r > 0.0 {
+                assert!(f.dot(r_bi) > 0.0, "attracting or zero at r = {r}: {f}");
+                assert!(
+                    f.length() <= prev * (1.0 + 1e-12),
+                    "not monotone at r = {r}"
+                );
+                prev = f.length();
+            } else {
+                assert_eq!(f, DVec2::ZERO);
+            }
+        }
+    }
+
+    #[test]
+    fn modified_law_scales_x_by_phi_and_adds_the_inertial_term() {
+        let (dx, beta) = (0.01, 2.0);
+        let p = pair_at(DVec2::new(0.006, 0.008));
+        let g = DVec2::new(0.0, -9.81);
+        let un = solid_acceleration(ForceLaw::Unmodified, 5.0, beta, dx, g, &p);
+        let md = solid_acceleration(ForceLaw::Modified { phi: 1.1 }, 5.0, beta, dx, g, &p);
+        let extra = g * (100.0 * 0.1 / 1000.0);
+        assert!((md.x - 1.1 * un.x).abs() < 1e-12 * un.x.abs());
+        assert!((md.y - (un.y + extra.y)).abs() < 1e-12 * un.y.abs());
+        assert!(ForceLaw::Modified { phi: 0.9 }.validate().is_err());
+    }
+}

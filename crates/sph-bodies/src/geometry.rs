@@ -1,0 +1,239 @@
+//! Shapes in metres, and the boundary particles laid along them.
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// A solid outline, given in metres independently of the resolution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Shape {
+    /// An open polyline through `points` (a wall, a floor, a paddle).
+    Polyline {
+        /// The vertices in order.
+        points: Vec<DVec2>,
+    },
+    /// The outline of an axis-aligned rectangle (a tank, a barge, a pontoon).
+    Box {
+        /// Lower-left corner.
+        min: DVec2,
+        /// Upper-right corner.
+        max: DVec2,
+    },
+    /// A symmetric wedge with its keel at `keel`, pointing down: chines at
+    /// `±width/2` and `width/2 · tan(deadrise)` above the keel, closed by
+    /// vertical sides and a flat deck `height` above the keel.
+    Wedge {
+        /// The keel (lowest point).
+        keel: DVec2,
+        /// Chine-to-chine width, m.
+        width: f64,
+        /// Deadrise angle, degrees.
+        deadrise_deg: f64,
+        /// Deck height above the keel, m (at least the chine height).
+        height: f64,
+    },
+    /// A closed polygon through `vertices`.
+    Polygon {
+        /// The vertices in order (either orientation).
+        vertices: Vec<DVec2>,
+    },
+}
+
+impl Shape {
+    /// The vertices of the outline and whether it is closed.
+    pub fn outline(&self) -> (Vec<DVec2>, bool) {
+        match self {
+            Shape::Polyline { points } => (points.clone(), false),
+            Shape::Box { min, max } => (
+                vec![
+                    *min,
+                    DVec2::new(max.x, min.y),
+                    *max,
+                    DVec2::new(min.x, max.y),
+                ],
+                true,
+            ),
+            Shape::Wedge {
+                keel,
+                width,
+                deadrise_deg,
+                height,
+            } => {
+                let half = 0.5 * width;
+                let chine = half * deadrise_deg.to_radians().tan();
+                let top = height.max(chine);
+                let mut v = vec![*keel, *keel + DVec2::new(half, chine)];
+                if top > chine {
+                    v.push(*keel + DVec2::new(half, top));
+                    v.push(*keel + DVec2::new(-half, top));
+                }
+                v.push(*keel + DVec2::new(-half, chine));
+                (v, true)
+            }
+            Shape::Polygon { vertices } => (vertices.clone(), true),
+        }
+    }
+
+    /// Checks the shape's numbers, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        let (v, closed) = self.outline();
+        if v.iter().any(|p| !p.is_finite()) {
+            return Err("a vertex is not finite".into());
+        }
+        let min_vertices = if closed { 3 } else { 2 };
+        if v.len() < min_vertices {
+            return Err(format!(
+                "needs at least {min_vertices} vertices, has {}",
+                v.len()
+            ));
+        }
+        match self {
+            Shape::Box { min, max } if !(max.x > min.x && max.y > min.y) => {
+                Err(format!("max {max} must exceed min {min} in both x and y"))
+            }
+            Shape::Wedge {
+                width,
+                deadrise_deg,
+                ..
+            } if !(*width > 0.0 && (0.0..90.0).contains(deadrise_deg)) => Err(format!(
+                "width {width} must be positive and deadrise {deadrise_deg}° in [0°, 90°)"
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Boundary particles along the outline at spacing at most `ds`, each
+    /// segment divided evenly so that every vertex gets a particle.
+    pub fn boundary_points(&self, ds: f64) -> Vec<DVec2> {
+        let (v, closed) = self.outline();
+        polyline_points(&v, closed, ds)
+    }
+
+    /// Area and centroid of a closed outline (shoelace formula); `None` for a polyline.
+    pub fn area_centroid(&self) -> Option<(f64, DVec2)> {
+        let (v, closed) = self.outline();
+        if !closed {
+            return None;
+        }
+        let mut a2 = 0.0;
+        let mut c = DVec2::ZERO;
+        for k in 0..v.len() {
+            let (p, q) = (v[k], v[(k + 1) % v.len()]);
+            let cross = p.perp_dot(q);
+            a2 += cross;
+            c += (p + q) * cross;
+        }
+        Some((0.5 * a2.abs(), c / (3.0 * a2)))
+    }
+
+    /// True when `p` lies inside the closed outline (even–odd rule).
+    pub fn contains(&self, p: DVec2) -> bool {
+        let (v, closed) = self.outline();
+        if !closed {
+            return false;
+        }
+        let mut inside = false;
+        for k in 0..v.len() {
+            let (a, b) = (v[k], v[(k + 1) % v.len()]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+                inside = !inside;
+            }
+        }
+        inside
+    }
+}
+
+/// Fluid particle positions filling `[min, max]` on a square lattice of
+/// spacing `dx`, at cell centres: the first row and column sit `dx/2` inside
+/// the rectangle's edges.
+pub fn lattice_in_box(min: DVec2, max: DVec2, dx: f64) -> Vec<DVec2> {
+    let n = ((max - min) / dx + 1e-9).floor();
+    let (nx, ny) = (n.x.max(0.0) as usize, n.y.max(0.0) as usize);
+    (0..nx * ny)
+        .map(|k| min + DVec2::new((k % nx) as f64 + 0.5, (k / nx) as f64 + 0.5) * dx)
+        .collect()
+}
+
+/// Points along a polyline (closed or open) at spacing at most `ds`.
+pub fn polyline_points(vertices: &[DVec2], closed: bool, ds: f64) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    let segments = if closed {
+        vertices.len()
+    } else {
+        vertices.len().saturating_sub(1)
+    };
+    for k in 0..segments {
+        let (a, b) = (vertices[k], vertices[(k + 1) % vertices.len()]);
+        let n = ((b - a).length() / ds).ceil().max(1.0) as usize;
+        for s in 0..n {
+            out.push(a + (b - a) * (s as f64 / n as f64));
+        }
+    }
+    if !closed && let Some(&last) = vertices.last() {
+        out.push(last);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn box_outline_has_even_spacing_and_every_corner() {
+        let b = Shape::Box {
+            min: DVec2::ZERO,
+            max: DVec2::new(1.0, 0.5),
+        };
+        let pts = b.boundary_points(0.1);
+        assert_eq!(pts.len(), 30, "perimeter 3 m at 0.1 m");
+        for corner in [
+            DVec2::ZERO,
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 0.5),
+            DVec2::new(0.0, 0.5),
+        ] {
+            assert!(
+                pts.iter().any(|p| (*p - corner).length() < 1e-12),
+                "corner {corner} missing"
+            );
+        }
+        let (area, c) = b.area_centroid().unwrap();
+        assert_relative_eq!(area, 0.5);
+        assert_relative_eq!(c.x, 0.5);
+        assert_relative_eq!(c.y, 0.25);
+        assert!(b.contains(DVec2::new(0.5, 0.25)) && !b.contains(DVec2::new(1.5, 0.25)));
+    }
+
+    #[test]
+    fn wedge_has_its_deadrise() {
+        let w = Shape::Wedge {
+            keel: DVec2::ZERO,
+            width: 0.6,
+            deadrise_deg: 10.0,
+            height: 0.2,
+        };
+        let (v, closed) = w.outline();
+        assert!(closed);
+        assert_relative_eq!(
+            v[1].y / v[1].x,
+            10f64.to_radians().tan(),
+            max_relative = 1e-12
+        );
+        let (area, _) = w.area_centroid().unwrap();
+        let chine = 0.3 * 10f64.to_radians().tan();
+        assert_relative_eq!(
+            area,
+            0.6 * (0.2 - chine) + 0.3 * chine,
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn open_polyline_keeps_both_ends() {
+        let pts = polyline_points(&[DVec2::ZERO, DVec2::new(0.0, 1.0)], false, 0.3);
+        assert_eq!(pts.len(), 5);
+        assert_eq!(*pts.last().unwrap(), DVec2::new(0.0, 1.0));
+    }
+}
