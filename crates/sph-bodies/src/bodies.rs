@@ -33,6 +33,31 @@ pub struct BodySpec {
     pub velocity: DVec2,
     /// Initial angular velocity.
     pub omega: f64,
+    /// Where the boundary particles go relative to the outline.
+    pub surface: Surface,
+    /// This body's `α` in Eq. 14, overriding [`BoundarySettings::alpha`].
+    /// The repulsion balances the local pressure at a gap that grows as the
+    /// pressure falls, so a hull near the surface wants `α ≈ g T` (draft
+    /// `T`) where a tank floor wants `g D` (depth `D`).
+    pub alpha: Option<f64>,
+}
+
+/// Where boundary particles are laid relative to a closed outline.
+///
+/// The fluid keeps about one spacing from boundary particles, so the water's
+/// edge lies about `dx/2` beyond them. Laying them `dx/2` on the solid side
+/// of the outline puts the water's edge on the outline, so a hull of width
+/// `B` displaces water over `B` (Archimedes) and a tank of width `W` holds
+/// water `W` wide.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Surface {
+    /// On the outline itself.
+    #[default]
+    OnOutline,
+    /// `dx/2` inside a closed outline: a body, with the water outside.
+    SolidInside,
+    /// `dx/2` outside a closed outline: a container, with the water inside.
+    SolidOutside,
 }
 
 impl BodySpec {
@@ -48,6 +73,8 @@ impl BodySpec {
             cog: None,
             velocity: DVec2::ZERO,
             omega: 0.0,
+            surface: Surface::OnOutline,
+            alpha: None,
         }
     }
 }
@@ -65,6 +92,8 @@ struct SolidContribution {
 pub struct Bodies {
     settings: BoundarySettings,
     bodies: Vec<RigidBody>,
+    /// Each body's `α` (Eq. 14).
+    alphas: Vec<f64>,
     particles: BoundaryParticles,
     gravity: DVec2,
     /// The fluid's total accelerations at the last evaluation: the paper's
@@ -88,6 +117,7 @@ impl Bodies {
         let m_b = fluid.rho0 * fluid.dx * fluid.dx / settings.beta;
         let mut particles = BoundaryParticles::default();
         let mut bodies = Vec::with_capacity(specs.len());
+        let mut alphas = Vec::with_capacity(specs.len());
         for (k, spec) in specs.into_iter().enumerate() {
             spec.shape
                 .validate()
@@ -101,6 +131,15 @@ impl Bodies {
                     body: spec.name.clone(),
                     reason,
                 })?;
+            if let Some(alpha) = spec.alpha
+                && !(alpha.is_finite() && alpha > 0.0)
+            {
+                return Err(BodyError::InvalidBody {
+                    body: spec.name,
+                    reason: format!("alpha must be finite and positive, got {alpha}"),
+                });
+            }
+            alphas.push(spec.alpha.unwrap_or(settings.alpha));
             if spec.dof.is_dynamic() && !(spec.mass.is_finite() && spec.mass > 0.0) {
                 return Err(BodyError::InvalidBody {
                     body: spec.name,
@@ -118,7 +157,12 @@ impl Bodies {
                     ),
                 });
             }
-            let points = spec.shape.boundary_points(ds);
+            let inset = match spec.surface {
+                Surface::OnOutline => 0.0,
+                Surface::SolidInside => 0.5 * fluid.dx,
+                Surface::SolidOutside => -0.5 * fluid.dx,
+            };
+            let points = spec.shape.inset_points(inset, ds);
             let cog = spec
                 .cog
                 .unwrap_or_else(|| match spec.shape.area_centroid() {
@@ -157,6 +201,7 @@ impl Bodies {
         let mut this = Self {
             settings,
             bodies,
+            alphas,
             particles,
             gravity: fluid.gravity,
             last_accel: Vec::new(),
@@ -229,8 +274,7 @@ impl Bodies {
         let fluid = stage.particles;
         let k1d = WendlandQuintic1D::new(kernel.h());
         let support = kernel.support_radius();
-        let (alpha, beta, dx, g, rho0) = (
-            self.settings.alpha,
+        let (beta, dx, g, rho0) = (
             self.settings.beta,
             stage.settings.dx,
             self.gravity,
@@ -241,7 +285,8 @@ impl Bodies {
             .into_par_iter()
             .with_min_len(64)
             .map(|b| {
-                let law = self.bodies[sp.body[b] as usize].force_law;
+                let owner = sp.body[b] as usize;
+                let (law, alpha) = (self.bodies[owner].force_law, self.alphas[owner]);
                 let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
                 let mut out = SolidContribution::default();
                 stage

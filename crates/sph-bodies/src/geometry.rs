@@ -109,6 +109,17 @@ impl Shape {
         polyline_points(&v, closed, ds)
     }
 
+    /// Boundary particles along the outline moved `inset` into the shape's
+    /// interior (negative: outwards), at spacing at most `ds`. A closed
+    /// outline only; an open one is returned unmoved.
+    pub fn inset_points(&self, inset: f64, ds: f64) -> Vec<DVec2> {
+        let (v, closed) = self.outline();
+        if !closed || inset == 0.0 {
+            return polyline_points(&v, closed, ds);
+        }
+        polyline_points(&offset_polygon(&v, inset), true, ds)
+    }
+
     /// Area and centroid of a closed outline (shoelace formula); `None` for a polyline.
     pub fn area_centroid(&self) -> Option<(f64, DVec2)> {
         let (v, closed) = self.outline();
@@ -147,10 +158,30 @@ impl Shape {
 /// spacing `dx`, at cell centres: the first row and column sit `dx/2` inside
 /// the rectangle's edges.
 pub fn lattice_in_box(min: DVec2, max: DVec2, dx: f64) -> Vec<DVec2> {
-    let n = ((max - min) / dx + 1e-9).floor();
+    // Tolerate rounding: 0.59/0.01 is 58.999999999999993 in floating point.
+    let n = ((max - min) / dx + 1e-6).floor();
     let (nx, ny) = (n.x.max(0.0) as usize, n.y.max(0.0) as usize);
     (0..nx * ny)
         .map(|k| min + DVec2::new((k % nx) as f64 + 0.5, (k / nx) as f64 + 0.5) * dx)
+        .collect()
+}
+
+/// A closed polygon with every edge moved `d` towards the interior
+/// (negative `d`: outwards), corners joined by mitres. Valid while `|d|` is
+/// small against the edges, as a half-spacing inset always is.
+pub fn offset_polygon(v: &[DVec2], d: f64) -> Vec<DVec2> {
+    let n = v.len();
+    // Signed area > 0 for anticlockwise: the interior lies to the left.
+    let area2: f64 = (0..n).map(|k| v[k].perp_dot(v[(k + 1) % n])).sum();
+    let side = if area2 >= 0.0 { 1.0 } else { -1.0 };
+    let inward = |a: DVec2, b: DVec2| (b - a).normalize().perp() * side;
+    (0..n)
+        .map(|k| {
+            let (prev, here, next) = (v[(k + n - 1) % n], v[k], v[(k + 1) % n]);
+            let (n1, n2) = (inward(prev, here), inward(here, next));
+            let mitre = (n1 + n2) / (1.0 + n1.dot(n2));
+            here + d * mitre
+        })
         .collect()
 }
 
@@ -228,6 +259,26 @@ mod tests {
             0.6 * (0.2 - chine) + 0.3 * chine,
             max_relative = 1e-12
         );
+    }
+
+    #[test]
+    fn inset_moves_every_edge_inwards() {
+        let b = Shape::Box {
+            min: DVec2::ZERO,
+            max: DVec2::new(1.0, 0.5),
+        };
+        let inner = offset_polygon(&b.outline().0, 0.1);
+        assert!(
+            (inner[0] - DVec2::new(0.1, 0.1)).length() < 1e-12,
+            "{:?}",
+            inner
+        );
+        assert!((inner[2] - DVec2::new(0.9, 0.4)).length() < 1e-12);
+        let outer = offset_polygon(&b.outline().0, -0.1);
+        assert!((outer[0] - DVec2::new(-0.1, -0.1)).length() < 1e-12);
+        // Clockwise input gives the same interior.
+        let cw: Vec<DVec2> = b.outline().0.into_iter().rev().collect();
+        assert!(offset_polygon(&cw, 0.1).iter().all(|p| b.contains(*p)));
     }
 
     #[test]

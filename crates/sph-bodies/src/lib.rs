@@ -24,12 +24,12 @@ pub mod gauge;
 mod geometry;
 mod settings;
 
-pub use bodies::{Bodies, BodySpec};
+pub use bodies::{Bodies, BodySpec, Surface};
 pub use body::{BodyState, Dof, Motion, RigidBody, SinusoidalMotion};
 pub use boundary::{BoundaryParticles, rotate};
 pub use error::BodyError;
 pub use force_law::ForceLaw;
-pub use geometry::{Shape, lattice_in_box, polyline_points};
+pub use geometry::{Shape, lattice_in_box, offset_polygon, polyline_points};
 pub use settings::BoundarySettings;
 
 pub use sph_fluid as fluid;
