@@ -56,13 +56,13 @@ fn prescribed_motion_moves_particles_exactly() {
             cog0 + motion.amplitude * ((w * t + motion.phase).sin() - motion.phase.sin());
         let expected_vel = motion.amplitude * (w * (w * t + motion.phase).cos());
         let bp = bodies.particles();
-        for k in 0..bp.len() {
+        for (k, ((pos, vel), local)) in bp.pos.iter().zip(&bp.vel).zip(&local0).enumerate() {
             assert!(
-                (bp.pos[k] - (expected_cog + local0[k])).length() < 1e-12,
+                (*pos - (expected_cog + *local)).length() < 1e-12,
                 "particle {k} at t = {t}"
             );
             assert!(
-                (bp.vel[k] - expected_vel).length() < 1e-12,
+                (*vel - expected_vel).length() < 1e-12,
                 "particle {k} velocity at t = {t}"
             );
         }
