@@ -6,6 +6,7 @@ mod common;
 
 use common::{G, hydrostatic_block, laws, setup, tank_walls};
 use sph_bodies::BoundarySettings;
+use sph_bodies::gauge::pressure_at;
 use sph_bodies::fluid::kernels::DVec2;
 use sph_bodies::fluid::{FluidSettings, Viscosity};
 
@@ -32,12 +33,18 @@ fn fit_line(y: &[f64], p: &[f64]) -> (f64, f64) {
 }
 
 struct Measured {
+    /// The paper's pressure gauge (Section 4.2) at mid-depth on the centreline.
+    gauge: f64,
     p_floor: f64,
     slope: f64,
     load: f64,
     level: f64,
     min: DVec2,
     max_x: f64,
+}
+
+fn settings_h() -> f64 {
+    FluidSettings { dx: DX, ..FluidSettings::default() }.h()
 }
 
 fn settle(law: sph_bodies::ForceLaw) -> Measured {
@@ -63,6 +70,8 @@ fn settle(law: sph_bodies::ForceLaw) -> Measured {
         DVec2::new(W + 0.1, 3.0 * D),
     );
     let (mut ys, mut ps, mut levels, mut loads) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut gauges = Vec::new();
+    let kernel = sph_bodies::fluid::kernels::CubicSpline::new(settings_h());
     let (mut min, mut max_x) = (DVec2::splat(f64::INFINITY), f64::NEG_INFINITY);
     let central = |x: DVec2| (x.x - 0.5 * W).abs() < 0.25 * W;
     while solver.clock().time < T_END {
@@ -91,11 +100,15 @@ fn settle(law: sph_bodies::ForceLaw) -> Measured {
             // The tank's load (Eq. 13, RK4-weighted over the step) over the
             // width the water covers.
             loads.push(-bodies.body("tank").unwrap().step_force.y / (W - 2.0 * FLOOR));
+            let grid = solver.current_grid().unwrap().clone();
+            let gauge_point = DVec2::new(0.5 * W, FLOOR + 0.5 * D);
+            gauges.push(pressure_at(&kernel, gauge_point, &solver.particles().pos, &pressure, &grid).unwrap());
         }
     }
     let (a, slope) = fit_line(&ys, &ps);
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     Measured {
+        gauge: mean(&gauges),
         p_floor: a + slope * FLOOR,
         slope,
         load: mean(&loads),
@@ -151,5 +164,10 @@ fn still_water_is_hydrostatic_with_both_force_laws() {
             (m.level - SURFACE).abs() < DX,
             "{name}: the free surface moved by more than dx"
         );
+        // The paper's gauge at mid-depth reads ρg D/2 to 2%.
+        let hydro = 0.5 * rho_g_d;
+        let gauge_err = m.gauge / hydro - 1.0;
+        println!("{name}: gauge at mid-depth {:.1} Pa vs ρgD/2 = {hydro:.1} Pa ({:+.2}%)", m.gauge, 100.0 * gauge_err);
+        assert!(gauge_err.abs() < 0.02, "{name}: mid-depth gauge off by more than 2%");
     }
 }

@@ -10,7 +10,7 @@ use crate::timestep::TimeStep;
 use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
-use sph_kernels::{GridBox, NeighbourError};
+use sph_kernels::{CellGrid, GridBox, NeighbourError};
 
 /// Where the run is in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -315,6 +315,17 @@ impl Solver {
     /// How many times the neighbour list was built.
     pub fn neighbour_builds(&self) -> u64 {
         self.neighbours.builds()
+    }
+
+    /// The fluid's cell grid, brought up to date with the current positions
+    /// if the particles have used up the skin since it was built. For point
+    /// queries such as gauges: `grid.for_each_within(&particles.pos, p, 2h, …)`
+    /// then finds every fluid particle within `2h` of `p`.
+    pub fn current_grid(&mut self) -> Result<&CellGrid, FluidError> {
+        if !self.neighbours.is_valid(&self.particles.pos) {
+            self.rebuild_neighbours()?;
+        }
+        Ok(self.neighbours.grid())
     }
 
     /// The search box.
