@@ -2,7 +2,7 @@
 //! every stage, and the rigid-body ODEs of Eq. 11–12 in the same RK4 stages.
 
 use crate::boundary::{BoundaryParticles, rotate};
-use crate::force_law::{SolidFluidPair, solid_acceleration};
+use crate::force_law::{BoundaryForce, Modified, SolidFluidPair, Unmodified};
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
 use rayon::prelude::*;
@@ -264,6 +264,9 @@ impl Bodies {
         }
     }
 
+    /// The solid–fluid interactions of every boundary particle, body by
+    /// body: each body's force law is dispatched once, and its particles are
+    /// evaluated in parallel.
     fn interact<K: Kernel, V: ViscousTerm>(
         &self,
         kernel: K,
@@ -271,22 +274,58 @@ impl Bodies {
         stage: &Stage<'_>,
         a_fluid: &[DVec2],
     ) -> Vec<SolidContribution> {
+        let (beta, dx, g) = (self.settings.beta, stage.settings.dx, self.gravity);
+        let mut out = Vec::with_capacity(self.particles.len());
+        for (body, &alpha) in self.bodies.iter().zip(&self.alphas) {
+            let range = body.particles.clone();
+            let part = match body.force_law {
+                ForceLaw::Unmodified => self.interact_range(
+                    kernel,
+                    visc,
+                    Unmodified { alpha, beta, dx },
+                    range,
+                    stage,
+                    a_fluid,
+                ),
+                ForceLaw::Modified { phi } => self.interact_range(
+                    kernel,
+                    visc,
+                    Modified {
+                        alpha,
+                        phi,
+                        beta,
+                        dx,
+                        body_force: g,
+                    },
+                    range,
+                    stage,
+                    a_fluid,
+                ),
+            };
+            out.extend(part);
+        }
+        out
+    }
+
+    /// Eq. 13's per-particle sums for the solid particles in `range`.
+    fn interact_range<K: Kernel, V: ViscousTerm, L: BoundaryForce>(
+        &self,
+        kernel: K,
+        visc: V,
+        law: L,
+        range: std::ops::Range<usize>,
+        stage: &Stage<'_>,
+        a_fluid: &[DVec2],
+    ) -> Vec<SolidContribution> {
         let fluid = stage.particles;
         let k1d = WendlandQuintic1D::new(kernel.h());
         let support = kernel.support_radius();
-        let (beta, dx, g, rho0) = (
-            self.settings.beta,
-            stage.settings.dx,
-            self.gravity,
-            stage.settings.rho0,
-        );
+        let rho0 = stage.settings.rho0;
         let sp = &self.particles;
-        (0..sp.len())
+        range
             .into_par_iter()
             .with_min_len(64)
             .map(|b| {
-                let owner = sp.body[b] as usize;
-                let (law, alpha) = (self.bodies[owner].force_law, self.alphas[owner]);
                 let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
                 let mut out = SolidContribution::default();
                 stage
@@ -304,8 +343,8 @@ impl Bodies {
                             m_b,
                             a_i: a_fluid[i],
                         };
-                        let f_bi = solid_acceleration(law, alpha, beta, dx, g, &pair);
-                        // ∇_i W_ib with r_ib = −r_bi; Lo–Shao with the wall's own velocity.
+                        let f_bi = law.solid_acceleration(&pair);
+                        // ∇_i W_ib with r_ib = −r_bi; the wall's own velocity (no-slip).
                         let grad_w = if r > 0.0 {
                             -r_bi * (dw / r)
                         } else {

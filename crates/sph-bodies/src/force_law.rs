@@ -29,14 +29,6 @@ impl Default for ForceLaw {
 }
 
 impl ForceLaw {
-    /// The `(α_x, α_y)` multipliers of the Eq. 14 term for a base `α`.
-    pub fn alpha_xy(&self, alpha: f64) -> DVec2 {
-        match *self {
-            ForceLaw::Unmodified => DVec2::splat(alpha),
-            ForceLaw::Modified { phi } => DVec2::new(phi * alpha, alpha),
-        }
-    }
-
     /// Checks `φ ≥ 1`.
     pub fn validate(&self) -> Result<(), String> {
         match *self {
@@ -94,20 +86,52 @@ pub fn inertial_term_eq17(body_force: DVec2, pair: &SolidFluidPair) -> DVec2 {
     (body_force - pair.a_i) * (pair.w * pair.m_i / pair.rho_i)
 }
 
-/// `f_bi` of the chosen law, per unit mass of the solid particle.
-#[inline]
-pub fn solid_acceleration(
-    law: ForceLaw,
-    alpha: f64,
-    beta: f64,
-    dx: f64,
-    body_force: DVec2,
-    pair: &SolidFluidPair,
-) -> DVec2 {
-    let repulsion = repulsion_eq14(law.alpha_xy(alpha), beta, dx, pair);
-    match law {
-        ForceLaw::Unmodified => repulsion,
-        ForceLaw::Modified { .. } => repulsion + inertial_term_eq17(body_force, pair),
+/// A fluid–solid force law: `f_bi`, the acceleration of solid particle `b`
+/// due to fluid particle `i`, per unit mass of `b`. The fluid particle feels
+/// `−(m_b/m_i) f_bi`. Chosen per wall and per body through [`ForceLaw`].
+pub trait BoundaryForce: Copy + Send + Sync {
+    /// `f_bi` for one pair.
+    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2;
+}
+
+/// Monaghan & Kajtar's force as the paper writes it, Eq. 14.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unmodified {
+    /// `α`, m²/s².
+    pub alpha: f64,
+    /// `β`.
+    pub beta: f64,
+    /// Fluid spacing `dx`.
+    pub dx: f64,
+}
+
+impl BoundaryForce for Unmodified {
+    #[inline]
+    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
+        repulsion_eq14(DVec2::splat(self.alpha), self.beta, self.dx, pair)
+    }
+}
+
+/// The paper's modified force, Eq. 17, with `α_x = φ α_y` (Eq. 18).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Modified {
+    /// `α_y`, m²/s².
+    pub alpha: f64,
+    /// `φ`, so that `α_x = φ α_y`.
+    pub phi: f64,
+    /// `β`.
+    pub beta: f64,
+    /// Fluid spacing `dx`.
+    pub dx: f64,
+    /// Body force per unit mass `b` (gravity).
+    pub body_force: DVec2,
+}
+
+impl BoundaryForce for Modified {
+    #[inline]
+    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
+        let alpha = DVec2::new(self.phi * self.alpha, self.alpha);
+        repulsion_eq14(alpha, self.beta, self.dx, pair) + inertial_term_eq17(self.body_force, pair)
     }
 }
 
@@ -158,8 +182,20 @@ mod tests {
         let (dx, beta) = (0.01, 2.0);
         let p = pair_at(DVec2::new(0.006, 0.008));
         let g = DVec2::new(0.0, -9.81);
-        let un = solid_acceleration(ForceLaw::Unmodified, 5.0, beta, dx, g, &p);
-        let md = solid_acceleration(ForceLaw::Modified { phi: 1.1 }, 5.0, beta, dx, g, &p);
+        let un = Unmodified {
+            alpha: 5.0,
+            beta,
+            dx,
+        }
+        .solid_acceleration(&p);
+        let md = Modified {
+            alpha: 5.0,
+            phi: 1.1,
+            beta,
+            dx,
+            body_force: g,
+        }
+        .solid_acceleration(&p);
         let extra = g * (100.0 * 0.1 / 1000.0);
         assert!((md.x - 1.1 * un.x).abs() < 1e-12 * un.x.abs());
         assert!((md.y - (un.y + extra.y)).abs() < 1e-12 * un.y.abs());

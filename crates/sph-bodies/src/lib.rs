@@ -7,7 +7,8 @@
 //! |---|---|
 //! | Monaghan–Kajtar repulsion, Eq. 14 | [`force_law::repulsion_eq14`] |
 //! | 1D Wendland quintic, Eq. 15 | [`sph_fluid::kernels::WendlandQuintic1D`] |
-//! | modified force, Eq. 17–18 | [`force_law::inertial_term_eq17`], [`ForceLaw::alpha_xy`] |
+//! | modified force, Eq. 17–18 | [`force_law::Modified`], [`force_law::inertial_term_eq17`] |
+//! | the force-law trait | [`force_law::BoundaryForce`] ([`force_law::Unmodified`], [`force_law::Modified`]) |
 //! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
 //! | rigid-body motion, Eq. 11–12 | [`RigidBody::accelerations`] |
 //! | pressure on a body (Section 4.2) | [`gauge::pressure_at`] |
@@ -22,6 +23,7 @@ mod error;
 pub mod force_law;
 pub mod gauge;
 mod geometry;
+pub mod scenes;
 mod settings;
 
 pub use bodies::{Bodies, BodySpec, Surface};

@@ -4,18 +4,11 @@
 
 mod common;
 
-use common::{G, hydrostatic_block, laws, setup};
-use sph_bodies::fluid::FluidSettings;
-use sph_bodies::fluid::kernels::DVec2;
-use sph_bodies::{BodySpec, BoundarySettings, Shape};
+use common::laws;
+use sph_bodies::scenes::DamBreak;
 
-const A: f64 = 0.1;
-const DX: f64 = A / 20.0;
-const L: f64 = 5.5 * A;
-/// The fluid sees the walls half a spacing inside their lines (as in the still-water test).
-const EDGE: f64 = 0.5 * DX;
-
-fn martin_moyce() -> Vec<(f64, f64)> {
+/// Martin & Moyce (1952), n² = 2: `(T, Z)` with `T = t √(2g/a)`, `Z = x/a`.
+pub fn martin_moyce() -> Vec<(f64, f64)> {
     include_str!("data/dambreak_martin_moyce_1952_n2_2_a225in_pysph.csv")
         .lines()
         .skip(1)
@@ -24,15 +17,6 @@ fn martin_moyce() -> Vec<(f64, f64)> {
             (v.next().unwrap(), v.next().unwrap())
         })
         .collect()
-}
-
-/// Front positions Z(T) of the SPH run at the given T, by linear interpolation.
-fn interpolate(series: &[(f64, f64)], t: f64) -> f64 {
-    let k = series
-        .partition_point(|&(tt, _)| tt < t)
-        .clamp(1, series.len() - 1);
-    let ((t0, z0), (t1, z1)) = (series[k - 1], series[k]);
-    z0 + (z1 - z0) * (t - t0) / (t1 - t0)
 }
 
 /// Martin & Moyce's column was released by lifting a gate and ran over a real
@@ -50,53 +34,17 @@ fn dam_break_front_follows_martin_moyce() {
         .into_iter()
         .filter(|&(_, z)| z < 4.5)
         .collect();
-    let t_scale = (2.0 * G / A).sqrt();
-    let t_end = reference.last().unwrap().0 / t_scale;
+    let t_end = reference.last().unwrap().0;
     for (name, law) in laws() {
-        let settings = FluidSettings {
-            dx: DX,
-            c0: 20.0,
-            ..FluidSettings::default()
+        let case = DamBreak {
+            a: 0.1,
+            resolution: 20,
+            law,
         };
-        let particles = hydrostatic_block(
-            &settings,
-            DVec2::splat(EDGE),
-            DVec2::new(A + EDGE, 2.0 * A + EDGE),
-        );
-        let tank = Shape::Polyline {
-            points: vec![
-                DVec2::new(0.0, 3.0 * A),
-                DVec2::ZERO,
-                DVec2::new(L, 0.0),
-                DVec2::new(L, 3.0 * A),
-            ],
-        };
-        let (mut solver, mut bodies) = setup(
-            settings,
-            BoundarySettings::for_depth(2.0 * A, G),
-            particles,
-            vec![BodySpec::wall("tank", tank, law)],
-            DVec2::new(-0.1, -0.1),
-            DVec2::new(L + 0.1, 4.0 * A),
-        );
-        let mut front = vec![(0.0, 1.0)];
-        let (mut min, mut max_x) = (DVec2::splat(f64::INFINITY), f64::NEG_INFINITY);
-        while solver.clock().time < t_end {
-            solver.step(&mut bodies).unwrap();
-            let pos = &solver.particles().pos;
-            let x_front = pos.iter().map(|p| p.x).fold(f64::MIN, f64::max);
-            for p in pos {
-                min = min.min(*p);
-                max_x = max_x.max(p.x);
-            }
-            front.push((
-                solver.clock().time * t_scale,
-                (x_front + 0.5 * DX - EDGE) / A,
-            ));
-        }
+        let run = case.run(t_end).unwrap();
         let errors: Vec<f64> = reference
             .iter()
-            .map(|&(t, z)| (interpolate(&front, t) - z) / z)
+            .map(|&(t, z)| (run.front_at(t) - z) / z)
             .collect();
         let mean = errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64;
         let listed: Vec<String> = errors
@@ -109,8 +57,9 @@ fn dam_break_front_follows_martin_moyce() {
             listed.join(", "),
             100.0 * mean
         );
+        let length = DamBreak::LENGTH * case.a;
         assert!(
-            min.x > 0.0 && min.y > 0.0 && max_x < L,
+            run.min.x > 0.0 && run.min.y > 0.0 && run.max_x < length,
             "{name}: a particle leaked through a wall"
         );
         assert!(

@@ -6,9 +6,9 @@ mod common;
 
 use common::{G, hydrostatic_block, laws, setup, tank_walls};
 use sph_bodies::BoundarySettings;
-use sph_bodies::gauge::pressure_at;
 use sph_bodies::fluid::kernels::DVec2;
 use sph_bodies::fluid::{FluidSettings, Viscosity};
+use sph_bodies::gauge::pressure_at;
 
 const DX: f64 = 0.01;
 const W: f64 = 0.4;
@@ -44,7 +44,11 @@ struct Measured {
 }
 
 fn settings_h() -> f64 {
-    FluidSettings { dx: DX, ..FluidSettings::default() }.h()
+    FluidSettings {
+        dx: DX,
+        ..FluidSettings::default()
+    }
+    .h()
 }
 
 fn settle(law: sph_bodies::ForceLaw) -> Measured {
@@ -102,7 +106,16 @@ fn settle(law: sph_bodies::ForceLaw) -> Measured {
             loads.push(-bodies.body("tank").unwrap().step_force.y / (W - 2.0 * FLOOR));
             let grid = solver.current_grid().unwrap().clone();
             let gauge_point = DVec2::new(0.5 * W, FLOOR + 0.5 * D);
-            gauges.push(pressure_at(&kernel, gauge_point, &solver.particles().pos, &pressure, &grid).unwrap());
+            gauges.push(
+                pressure_at(
+                    &kernel,
+                    gauge_point,
+                    &solver.particles().pos,
+                    &pressure,
+                    &grid,
+                )
+                .unwrap(),
+            );
         }
     }
     let (a, slope) = fit_line(&ys, &ps);
@@ -167,7 +180,14 @@ fn still_water_is_hydrostatic_with_both_force_laws() {
         // The paper's gauge at mid-depth reads ρg D/2 to 2%.
         let hydro = 0.5 * rho_g_d;
         let gauge_err = m.gauge / hydro - 1.0;
-        println!("{name}: gauge at mid-depth {:.1} Pa vs ρgD/2 = {hydro:.1} Pa ({:+.2}%)", m.gauge, 100.0 * gauge_err);
-        assert!(gauge_err.abs() < 0.02, "{name}: mid-depth gauge off by more than 2%");
+        println!(
+            "{name}: gauge at mid-depth {:.1} Pa vs ρgD/2 = {hydro:.1} Pa ({:+.2}%)",
+            m.gauge,
+            100.0 * gauge_err
+        );
+        assert!(
+            gauge_err.abs() < 0.02,
+            "{name}: mid-depth gauge off by more than 2%"
+        );
     }
 }
