@@ -49,7 +49,7 @@ pub struct BodySpec {
 /// of the outline puts the water's edge on the outline, so a hull of width
 /// `B` displaces water over `B` (Archimedes) and a tank of width `W` holds
 /// water `W` wide.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Surface {
     /// On the outline itself.
     #[default]

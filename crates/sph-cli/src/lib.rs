@@ -3,15 +3,67 @@
 //! The wavesph command line. [`run`] is the whole program, so that tests can
 //! drive it without spawning a process.
 
-use anyhow::Result;
-use clap::Parser;
+pub mod case;
+pub mod output;
+pub mod overrides;
+pub mod run;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
 
 pub use sph_waves as waves;
 
 /// wavesph: a 2D WCSPH solver for waves hitting structures.
+///
+/// `sph-cli CASE` runs a case: a name from `cases/` or a path to a RON file.
+/// `sph-cli CASE …` is short for `sph-cli run CASE …`.
 #[derive(Debug, Parser)]
 #[command(name = "sph-cli", version = version_line())]
-pub struct Cli {}
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a case.
+    Run(RunArgs),
+    /// Check a case and print its particle counts, h, dt, steps and cost.
+    Check(CaseArgs),
+    /// List the bundled cases.
+    List,
+}
+
+#[derive(Debug, Args)]
+struct CaseArgs {
+    /// A case name from cases/ or a path to a .ron file.
+    case: String,
+    /// Particle spacing, m (overrides fluid.dx; particles are regenerated).
+    #[arg(long)]
+    dx: Option<f64>,
+    /// End time, s (overrides time.end).
+    #[arg(long = "t-end")]
+    t_end: Option<f64>,
+    /// Override any case field: --set fluid.c0=30 (repeatable; the value is JSON).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    set: Vec<String>,
+}
+
+#[derive(Debug, Args)]
+struct RunArgs {
+    #[command(flatten)]
+    case: CaseArgs,
+    /// Output folder (default: runs/<case name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
 
 fn version_line() -> String {
     format!("{} (HDF5 {})", env!("CARGO_PKG_VERSION"), hdf5_version())
@@ -23,12 +75,144 @@ pub fn hdf5_version() -> String {
     format!("{major}.{minor}.{release}")
 }
 
+/// Where the bundled cases live: `WAVESPH_CASES`, else `cases/` of the workspace.
+pub fn cases_dir() -> PathBuf {
+    std::env::var_os("WAVESPH_CASES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases"))
+}
+
+/// Loads a case and applies the command-line overrides.
+fn resolve(args: &CaseArgs) -> Result<case::Case> {
+    let path = case::find_case(&args.case, &cases_dir()).map_err(anyhow::Error::msg)?;
+    let (mut c, _) = case::load_case_file(&path)?;
+    if let Some(dx) = args.dx {
+        c.fluid.dx = dx;
+    }
+    if let Some(t) = args.t_end {
+        c.time.end = t;
+    }
+    for s in &args.set {
+        c = overrides::apply_set(&c, s)?;
+    }
+    case::build::check(&c).map_err(|(field, msg)| {
+        anyhow::anyhow!(
+            "{} (after overrides): field `{field}`: {msg}",
+            path.display()
+        )
+    })?;
+    Ok(c)
+}
+
 /// Runs the program with the given arguments (the first is the program name).
 pub fn run<I, T>(args: I) -> Result<()>
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    let _cli = Cli::try_parse_from(args)?;
+    let mut args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
+    // `sph-cli CASE …` means `sph-cli run CASE …`.
+    let first = args.get(1).and_then(|a| a.to_str()).unwrap_or("");
+    let known = ["run", "check", "list", "help"];
+    if args.len() > 1 && !first.starts_with('-') && !known.contains(&first) {
+        args.insert(1, "run".into());
+    }
+    let cli = Cli::try_parse_from(args)?;
+    match cli.command {
+        Command::List => {
+            for name in case::known_cases(&cases_dir()) {
+                let path = cases_dir().join(format!("{name}.ron"));
+                let about = case::load_case_file(&path)
+                    .map(|(c, _)| c.description)
+                    .unwrap_or_else(|e| format!("(invalid: {e})"));
+                println!("{name:<12} {about}");
+            }
+            Ok(())
+        }
+        Command::Check(args) => check(&resolve(&args)?),
+        Command::Run(args) => run_with(args),
+    }
+}
+
+fn run_with(args: RunArgs) -> Result<()> {
+    let case = resolve(&args.case)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(&case.name));
+    let opts = run::RunOptions {
+        out: out.clone(),
+        quiet: args.quiet,
+    };
+    let go = || run::run_case(&case, &opts);
+    let summary = match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("building the thread pool")?
+            .install(go)?,
+        None => go()?,
+    };
+    if !args.quiet {
+        println!(
+            "{}: {} fluid + {} boundary particles, {} steps to t = {:.4} s in {:.1} s ({:.2e} particle-evaluations/s); output in {}",
+            summary.case,
+            summary.fluid_particles,
+            summary.boundary_particles,
+            summary.steps,
+            summary.simulated_time,
+            summary.wall_seconds,
+            summary.particle_evaluations_per_second,
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+fn check(case: &case::Case) -> Result<()> {
+    let built = case::build(case)?;
+    let (solver, bodies) = (built.solver, built.bodies);
+    let s = solver.settings();
+    let h = s.h();
+    let g = s.gravity.length();
+    let depth = case
+        .fill
+        .iter()
+        .map(|f| f.max.y - f.min.y)
+        .fold(0.0, f64::max);
+    let u_ref = (2.0 * g * depth).sqrt();
+    let dt = s
+        .time_step
+        .fixed
+        .unwrap_or(s.time_step.cfl * h / (s.c0 + u_ref));
+    let steps = (case.time.end / dt).ceil();
+    let nf = solver.particles().len();
+    let nb = bodies.particles().len();
+    // Measured: about 6.6e6 fluid particle-evaluations per second on 2 cores (docs/performance.md).
+    let cost = steps * 4.0 * nf as f64 / 6.6e6;
+    let memory = (nf as f64 * 600.0 + nb as f64 * 200.0) / 1e6;
+    println!("case        {}", case.name);
+    println!(
+        "particles   {nf} fluid, {nb} boundary in {} bodies",
+        bodies.bodies().len()
+    );
+    println!(
+        "dx, h       {} m, {:.5} m (h/dx = {})",
+        s.dx, h, s.h_over_dx
+    );
+    println!(
+        "c0          {} m/s (10 × √(2gD) = {:.2} m/s)",
+        s.c0,
+        10.0 * u_ref
+    );
+    println!("dt          ≈ {dt:.3e} s (acoustic limit at |u| = √(2gD))");
+    println!(
+        "steps       ≈ {steps:.0} to t = {} s, output every {} s",
+        case.time.end, case.time.output_interval
+    );
+    println!(
+        "cost        ≈ {:.0} s on 2 cores; memory ≈ {memory:.0} MB",
+        cost
+    );
     Ok(())
 }

@@ -1,0 +1,233 @@
+//! From a checked case to a solver and its bodies.
+
+use super::{Case, Motion, Probe};
+use glam::DVec2;
+use sph_waves::bodies::fluid::kernels::GridBox;
+use sph_waves::bodies::fluid::{Particles, Solver};
+use sph_waves::bodies::scenes::hydrostatic_block;
+use sph_waves::bodies::{Bodies, BodySpec, Dof, Shape, Surface};
+use std::sync::Arc;
+
+/// What a run needs: the fluid solver and the coupled walls and bodies.
+#[derive(Debug)]
+pub struct Built {
+    /// The fluid.
+    pub solver: Solver,
+    /// Walls and bodies.
+    pub bodies: Bodies,
+}
+
+type Problem = (String, String);
+
+fn positive(field: &str, v: f64) -> Result<(), Problem> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err((
+            field.into(),
+            format!("must be a finite positive number, got {v}"),
+        ))
+    }
+}
+
+fn finite(field: &str, v: DVec2) -> Result<(), Problem> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err((field.into(), format!("must be finite, got {v}")))
+    }
+}
+
+/// Checks everything serde cannot: ranges, geometry, references between
+/// fields. Returns the first problem as (field path, message).
+pub fn check(case: &Case) -> Result<(), Problem> {
+    case.fluid
+        .validate()
+        .map_err(|(f, m)| (format!("fluid.{f}"), m))?;
+    case.boundary
+        .validate()
+        .map_err(|(f, m)| (format!("boundary.{f}"), m))?;
+    let d = &case.domain;
+    finite("domain.min", d.min)?;
+    finite("domain.max", d.max)?;
+    if !(d.max.x > d.min.x && d.max.y > d.min.y) {
+        return Err((
+            "domain.max".into(),
+            format!("must exceed domain.min {} in x and y, got {}", d.min, d.max),
+        ));
+    }
+    if case.fill.is_empty() {
+        return Err(("fill".into(), "needs at least one region of water".into()));
+    }
+    for (k, f) in case.fill.iter().enumerate() {
+        finite(&format!("fill[{k}].min"), f.min)?;
+        finite(&format!("fill[{k}].max"), f.max)?;
+        if !(f.max.x > f.min.x && f.max.y > f.min.y) {
+            return Err((
+                format!("fill[{k}].max"),
+                format!("must exceed min {} in x and y, got {}", f.min, f.max),
+            ));
+        }
+        if f.min.x < d.min.x || f.min.y < d.min.y || f.max.x > d.max.x || f.max.y > d.max.y {
+            return Err((
+                format!("fill[{k}]"),
+                format!(
+                    "the water [{}, {}] lies partly outside the domain [{}, {}]",
+                    f.min, f.max, d.min, d.max
+                ),
+            ));
+        }
+    }
+    let mut names = std::collections::HashSet::new();
+    for (k, b) in case.bodies.iter().enumerate() {
+        let at = |f: &str| format!("bodies[{k}].{f}");
+        if !names.insert(b.name.as_str()) {
+            return Err((at("name"), format!("`{}` is used by two bodies", b.name)));
+        }
+        b.shape.validate().map_err(|m| (at("shape"), m))?;
+        b.force_law.validate().map_err(|m| (at("force_law"), m))?;
+        let moving = matches!(b.motion, Motion::Heave | Motion::Roll | Motion::Free);
+        if moving {
+            positive(&at("mass"), b.mass)?;
+        }
+        if matches!(b.motion, Motion::Roll | Motion::Free) {
+            positive(&at("inertia"), b.inertia)?;
+        }
+        if let Motion::Sinusoidal(m) = b.motion {
+            positive(&at("motion.period"), m.period)?;
+        }
+        if let Some(alpha) = b.alpha {
+            positive(&at("alpha"), alpha)?;
+        }
+        let (outline, _) = b.shape.outline();
+        if outline
+            .iter()
+            .any(|p| p.x < d.min.x || p.y < d.min.y || p.x > d.max.x || p.y > d.max.y)
+        {
+            return Err((
+                at("shape"),
+                format!(
+                    "`{}` reaches outside the domain [{}, {}]",
+                    b.name, d.min, d.max
+                ),
+            ));
+        }
+    }
+    check_overlaps(case)?;
+    for (k, p) in case.probes.iter().enumerate() {
+        match p {
+            Probe::Body { body } if !case.bodies.iter().any(|b| &b.name == body) => {
+                return Err((
+                    format!("probes[{k}].body"),
+                    format!("no body named `{body}`"),
+                ));
+            }
+            Probe::Pressure {
+                body: Some(body), ..
+            } if !case.bodies.iter().any(|b| &b.name == body) => {
+                return Err((
+                    format!("probes[{k}].body"),
+                    format!("no body named `{body}`"),
+                ));
+            }
+            Probe::Pressure { point, .. } => finite(&format!("probes[{k}].point"), *point)?,
+            _ => {}
+        }
+    }
+    positive("time.end", case.time.end)?;
+    positive("time.output_interval", case.time.output_interval)?;
+    Ok(())
+}
+
+/// A moving body must start clear of every fixed wall: none of its outline's
+/// boundary points may lie within one fluid spacing of a wall's.
+fn check_overlaps(case: &Case) -> Result<(), Problem> {
+    let dx = case.fluid.dx;
+    let walls: Vec<(usize, Vec<DVec2>)> = case
+        .bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.motion == Motion::Fixed)
+        .map(|(k, b)| (k, b.shape.boundary_points(dx)))
+        .collect();
+    for (k, b) in case
+        .bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.motion != Motion::Fixed)
+    {
+        let points = b.shape.boundary_points(dx);
+        for (w, wall_points) in &walls {
+            let touching = points
+                .iter()
+                .any(|p| wall_points.iter().any(|q| (*p - *q).length() < dx));
+            let inside = wall_points.iter().any(|q| b.shape.contains(*q));
+            if touching || inside {
+                return Err((
+                    format!("bodies[{k}].shape"),
+                    format!(
+                        "`{}` overlaps the fixed wall `{}`; move it at least dx = {dx} m clear",
+                        b.name, case.bodies[*w].name
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Generates the particles and builds the solver and bodies.
+pub fn build(case: &Case) -> anyhow::Result<Built> {
+    let g = case.fluid.gravity.length();
+    // Water is left out of closed outlines that are solid inside (bodies),
+    // not out of containers.
+    let solid: Vec<&Shape> = case
+        .bodies
+        .iter()
+        .filter(|b| b.surface != Surface::SolidOutside)
+        .map(|b| &b.shape)
+        .filter(|s| s.area_centroid().is_some())
+        .collect();
+    let mut fluid = Particles::default();
+    for f in &case.fill {
+        let block = hydrostatic_block(&case.fluid, f.min, f.max, g);
+        for k in 0..block.len() {
+            if solid.iter().any(|s| s.contains(block.pos[k])) {
+                continue;
+            }
+            fluid.pos.push(block.pos[k]);
+            fluid.vel.push(block.vel[k]);
+            fluid.rho.push(block.rho[k]);
+            fluid.mass.push(block.mass[k]);
+        }
+    }
+    fluid.id = (0..fluid.pos.len() as u32).collect();
+    let specs = case
+        .bodies
+        .iter()
+        .map(|b| BodySpec {
+            name: b.name.clone(),
+            shape: b.shape.clone(),
+            dof: match b.motion {
+                Motion::Fixed => Dof::Fixed,
+                Motion::Sinusoidal(m) => Dof::Prescribed(Arc::new(m)),
+                Motion::Heave => Dof::Heave,
+                Motion::Roll => Dof::Roll,
+                Motion::Free => Dof::Free,
+            },
+            force_law: b.force_law,
+            mass: b.mass,
+            inertia: b.inertia,
+            cog: b.cog,
+            velocity: b.velocity,
+            omega: b.omega,
+            surface: b.surface,
+            alpha: b.alpha,
+        })
+        .collect();
+    let bodies = Bodies::new(case.boundary, &case.fluid, specs)?;
+    let d = case.domain;
+    let bbox = GridBox::new(d.min, d.max).with_periodic(d.periodic_x, d.periodic_y);
+    let solver = Solver::new(case.fluid.clone(), bbox, fluid)?;
+    Ok(Built { solver, bodies })
+}

@@ -1,0 +1,125 @@
+//! Reading a case: from a name or a path, with errors that say where.
+
+use super::Case;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A case file that cannot be used, located as precisely as we can.
+#[derive(Debug)]
+pub struct CaseError {
+    /// The file.
+    pub file: PathBuf,
+    /// 1-based line and column, where known.
+    pub position: Option<(usize, usize)>,
+    /// The field at fault, where known (`fluid.dx`).
+    pub field: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some((line, col)) = self.position {
+            write!(f, ":{line}:{col}")?;
+        }
+        write!(f, ": ")?;
+        if let Some(field) = &self.field {
+            write!(f, "field `{field}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+/// The names of the bundled cases in `dir`.
+pub fn known_cases(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "ron") {
+                Some(p.file_stem()?.to_string_lossy().into_owned())
+            } else {
+                None
+            }
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// A case name in `cases_dir` or a path to a file.
+pub fn find_case(name_or_path: &str, cases_dir: &Path) -> Result<PathBuf, String> {
+    let as_path = Path::new(name_or_path);
+    if as_path.is_file() {
+        return Ok(as_path.to_path_buf());
+    }
+    let bundled = cases_dir.join(format!("{name_or_path}.ron"));
+    if bundled.is_file() {
+        return Ok(bundled);
+    }
+    Err(format!(
+        "no case `{name_or_path}`: not a file, and not one of the bundled cases in {}: {}",
+        cases_dir.display(),
+        known_cases(cases_dir).join(", ")
+    ))
+}
+
+/// Reads and checks a case file.
+pub fn load_case_file(path: &Path) -> Result<(Case, String), CaseError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+        file: path.to_path_buf(),
+        position: None,
+        field: None,
+        message: format!("cannot read it: {e}"),
+    })?;
+    let case = parse_case(&text, path)?;
+    Ok((case, text))
+}
+
+/// Parses and checks case text; `file` names it in errors.
+pub fn parse_case(text: &str, file: &Path) -> Result<Case, CaseError> {
+    let case: Case = ron::from_str(text).map_err(|e| {
+        let field = match &e.code {
+            ron::error::Error::NoSuchStructField { found, outer, .. } => Some(
+                outer
+                    .as_ref()
+                    .map_or(found.clone(), |o| format!("{o}.{found}")),
+            ),
+            ron::error::Error::MissingStructField { field, outer } => Some(
+                outer
+                    .as_ref()
+                    .map_or(field.to_string(), |o| format!("{o}.{field}")),
+            ),
+            _ => None,
+        };
+        CaseError {
+            file: file.to_path_buf(),
+            position: Some((e.span.start.line, e.span.start.col)),
+            field,
+            message: e.code.to_string(),
+        }
+    })?;
+    super::build::check(&case).map_err(|(field, message)| CaseError {
+        file: file.to_path_buf(),
+        position: field_position(text, &field),
+        field: Some(field),
+        message,
+    })?;
+    Ok(case)
+}
+
+/// Where a field's last path segment first appears as `name:` in the text.
+fn field_position(text: &str, field: &str) -> Option<(usize, usize)> {
+    let key = field.rsplit('.').next()?.split('[').next()?;
+    let needle = format!("{key}:");
+    text.lines().enumerate().find_map(|(i, line)| {
+        let col = line.find(&needle)?;
+        let before = line[..col].chars().last();
+        (before.is_none_or(|c| !c.is_alphanumeric() && c != '_')).then_some((i + 1, col + 1))
+    })
+}

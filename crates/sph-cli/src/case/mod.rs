@@ -1,0 +1,159 @@
+//! The case file: RON, read into serde types that reject unknown fields.
+
+pub mod build;
+mod load;
+
+pub use build::{Built, build};
+pub use load::{CaseError, find_case, known_cases, load_case_file, parse_case};
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use sph_waves::bodies::fluid::FluidSettings;
+use sph_waves::bodies::{BoundarySettings, ForceLaw, Shape, SinusoidalMotion, Surface};
+
+/// A whole simulation: the domain, the water, the solids, what to record.
+/// Geometry is in metres; particles are generated at `fluid.dx`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name, used in messages and summaries.
+    pub name: String,
+    /// What the case is, in a sentence or two.
+    #[serde(default)]
+    pub description: String,
+    /// The box particles must stay in.
+    pub domain: Domain,
+    /// Fluid constants and numerical choices (every field has a default).
+    #[serde(default)]
+    pub fluid: FluidSettings,
+    /// Boundary-particle layout and stiffness.
+    #[serde(default)]
+    pub boundary: BoundarySettings,
+    /// Rectangles filled with water at rest, hydrostatic below their top.
+    pub fill: Vec<Fill>,
+    /// Walls and bodies.
+    #[serde(default)]
+    pub bodies: Vec<BodyCase>,
+    /// What to sample into `probes.csv`.
+    #[serde(default)]
+    pub probes: Vec<Probe>,
+    /// Run length and output interval.
+    pub time: TimeCase,
+}
+
+/// The domain box.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower-left corner, m.
+    pub min: DVec2,
+    /// Upper-right corner, m.
+    pub max: DVec2,
+    /// Periodic along x.
+    #[serde(default)]
+    pub periodic_x: bool,
+    /// Periodic along y.
+    #[serde(default)]
+    pub periodic_y: bool,
+}
+
+/// A rectangle of water: particles at cell centres of a lattice of spacing
+/// `dx` filling `[min, max]`, at rest, with hydrostatic density below a free
+/// surface at `max.y`. Particles inside a closed body outline are left out.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fill {
+    /// Lower-left corner, m.
+    pub min: DVec2,
+    /// Upper-right corner (its y is the free surface), m.
+    pub max: DVec2,
+}
+
+/// How a body may move.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Motion {
+    /// A wall or pile.
+    Fixed,
+    /// A forced sinusoidal translation (a paddle).
+    Sinusoidal(SinusoidalMotion),
+    /// Vertical translation only.
+    Heave,
+    /// Rotation about its centre of gravity only.
+    Roll,
+    /// Surge, heave and pitch.
+    Free,
+}
+
+fn default_force_law() -> ForceLaw {
+    ForceLaw::default()
+}
+
+/// A wall or a body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyCase {
+    /// Name, used by probes.
+    pub name: String,
+    /// Outline in metres.
+    pub shape: Shape,
+    /// Degrees of freedom.
+    pub motion: Motion,
+    /// `Unmodified` (Eq. 14) or `Modified(phi: 1.1)` (Eq. 17–18).
+    #[serde(default = "default_force_law")]
+    pub force_law: ForceLaw,
+    /// Mass per metre of span, kg/m (moving bodies).
+    #[serde(default)]
+    pub mass: f64,
+    /// Moment of inertia about the centre of gravity, kg m²/m (rotating bodies).
+    #[serde(default)]
+    pub inertia: f64,
+    /// Centre of gravity; the outline's centroid when absent.
+    #[serde(default)]
+    pub cog: Option<DVec2>,
+    /// Initial velocity, m/s.
+    #[serde(default)]
+    pub velocity: DVec2,
+    /// Initial angular velocity, rad/s.
+    #[serde(default)]
+    pub omega: f64,
+    /// Where the boundary particles go relative to the outline.
+    #[serde(default)]
+    pub surface: Surface,
+    /// This body's `α` of Eq. 14, m²/s² (default: `boundary.alpha`).
+    #[serde(default)]
+    pub alpha: Option<f64>,
+}
+
+/// A quantity sampled into `probes.csv` at every output time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Probe {
+    /// A body's position, velocity, acceleration-free kinematics and load:
+    /// columns `<body>.x`, `.y`, `.angle`, `.u`, `.v`, `.omega`, `.fx`, `.fy`, `.torque`.
+    Body {
+        /// The body's name.
+        body: String,
+    },
+    /// The paper's pressure gauge `Σ P W / Σ W` at a point, Pa; `nan` when
+    /// no water is within the kernel's reach.
+    Pressure {
+        /// Column name.
+        name: String,
+        /// Where, m (at t = 0 when attached to a body).
+        point: DVec2,
+        /// A body the gauge moves with (a gauge on a hull).
+        #[serde(default)]
+        body: Option<String>,
+    },
+}
+
+/// Run length and output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeCase {
+    /// Simulated end time, s.
+    pub end: f64,
+    /// Interval between snapshots and probe samples, s.
+    pub output_interval: f64,
+}

@@ -1,0 +1,134 @@
+//! HDF5 snapshots, written atomically.
+
+use anyhow::{Context, Result};
+use hdf5::types::VarLenUnicode;
+use sph_waves::bodies::Bodies;
+use sph_waves::bodies::fluid::Solver;
+use std::path::{Path, PathBuf};
+
+/// The file name of snapshot `index`.
+pub fn snapshot_name(index: usize) -> String {
+    format!("snap_{index:06}.h5")
+}
+
+/// Writes snapshot `index` of the run into `dir` (the `snapshots` folder):
+/// first to a temporary file, then renamed, so that a crash never leaves a
+/// half-written file as the last snapshot.
+///
+/// Layout: `/particles/{id, kind, body, position (N×2), velocity (N×2),
+/// density, pressure, mass}` with fluid particles first (`kind` 0, `body`
+/// −1) and boundary particles after (`kind` 1, `body` its index);
+/// `/bodies/<name>` groups with the body's state and load as attributes;
+/// root attributes `time`, `step`, `dt`, `evaluations`, `fluid_count`, `case`.
+pub fn write_snapshot(
+    dir: &Path,
+    index: usize,
+    solver: &Solver,
+    bodies: &Bodies,
+    case_text: &str,
+) -> Result<PathBuf> {
+    let path = dir.join(snapshot_name(index));
+    let tmp = dir.join(format!("{}.tmp", snapshot_name(index)));
+    write_file(&tmp, solver, bodies, case_text)
+        .with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, &path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
+    Ok(path)
+}
+
+fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) -> Result<()> {
+    let fluid = solver.particles();
+    let solid = bodies.particles();
+    let (nf, ns) = (fluid.len(), solid.len());
+    let n = nf + ns;
+    let pressure = solver.pressures();
+    let rho0 = solver.settings().rho0;
+
+    let file = hdf5::File::create(path)?;
+    let clock = solver.clock();
+    scalar(&file, "time", clock.time)?;
+    scalar(&file, "step", clock.step)?;
+    scalar(&file, "evaluations", clock.evaluations)?;
+    scalar(&file, "dt", solver.last_time_step().map_or(0.0, |t| t.dt))?;
+    scalar(&file, "fluid_count", nf as u64)?;
+    let text: VarLenUnicode = case_text
+        .parse()
+        .map_err(|e| anyhow::anyhow!("case text: {e:?}"))?;
+    file.new_attr::<VarLenUnicode>()
+        .create("case")?
+        .write_scalar(&text)?;
+
+    let g = file.create_group("particles")?;
+    let ids: Vec<u32> = fluid.id.iter().copied().chain(0..ns as u32).collect();
+    let kind: Vec<u8> = std::iter::repeat_n(0u8, nf)
+        .chain(std::iter::repeat_n(1u8, ns))
+        .collect();
+    let body: Vec<i32> = std::iter::repeat_n(-1, nf)
+        .chain(solid.body.iter().map(|&b| b as i32))
+        .collect();
+    let flat = |a: &[glam::DVec2], b: &[glam::DVec2]| -> Vec<f64> {
+        a.iter().chain(b).flat_map(|v| [v.x, v.y]).collect()
+    };
+    dataset1(&g, "id", &ids)?;
+    dataset1(&g, "kind", &kind)?;
+    dataset1(&g, "body", &body)?;
+    dataset2(&g, "position", &flat(&fluid.pos, &solid.pos), n)?;
+    dataset2(&g, "velocity", &flat(&fluid.vel, &solid.vel), n)?;
+    let density: Vec<f64> = fluid
+        .rho
+        .iter()
+        .copied()
+        .chain(std::iter::repeat_n(rho0, ns))
+        .collect();
+    dataset1(&g, "density", &density)?;
+    let all_pressure: Vec<f64> = pressure
+        .iter()
+        .copied()
+        .chain(std::iter::repeat_n(0.0, ns))
+        .collect();
+    dataset1(&g, "pressure", &all_pressure)?;
+    let mass: Vec<f64> = fluid.mass.iter().chain(&solid.mass).copied().collect();
+    dataset1(&g, "mass", &mass)?;
+
+    let bg = file.create_group("bodies")?;
+    for b in bodies.bodies() {
+        let group = bg.create_group(&b.name)?;
+        let s = b.state;
+        vector(&group, "cog", [s.cog.x, s.cog.y])?;
+        scalar(&group, "angle", s.angle)?;
+        vector(&group, "velocity", [s.vel.x, s.vel.y])?;
+        scalar(&group, "omega", s.omega)?;
+        vector(&group, "force", [b.step_force.x, b.step_force.y])?;
+        scalar(&group, "torque", b.step_torque)?;
+    }
+    Ok(())
+}
+
+fn scalar<T: hdf5::H5Type>(loc: &hdf5::Location, name: &str, v: T) -> Result<()> {
+    loc.new_attr::<T>().create(name)?.write_scalar(&v)?;
+    Ok(())
+}
+
+fn vector(loc: &hdf5::Location, name: &str, v: [f64; 2]) -> Result<()> {
+    loc.new_attr::<f64>()
+        .shape([2])
+        .create(name)?
+        .write_raw(&v[..])?;
+    Ok(())
+}
+
+fn dataset1<T: hdf5::H5Type>(g: &hdf5::Group, name: &str, data: &[T]) -> Result<()> {
+    g.new_dataset::<T>()
+        .shape([data.len()])
+        .create(name)?
+        .write_raw(data)?;
+    Ok(())
+}
+
+fn dataset2(g: &hdf5::Group, name: &str, data: &[f64], rows: usize) -> Result<()> {
+    g.new_dataset::<f64>()
+        .shape([rows, 2])
+        .create(name)?
+        .write_raw(data)?;
+    Ok(())
+}

@@ -1,0 +1,54 @@
+//! `--set path=value`: change any field of a case from the command line.
+
+use crate::case::Case;
+use anyhow::{Context, Result, anyhow, bail};
+use serde_json::Value;
+
+/// Applies `path=value` to the case. The path is dot-separated field names
+/// and list indices (`fluid.c0`, `bodies.1.mass`); the value is JSON
+/// (`30`, `true`, `"Unmodified"`, `{"Modified":{"phi":1.2}}`, `[0.1,0.2]`).
+pub fn apply_set(case: &Case, assignment: &str) -> Result<Case> {
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| anyhow!("--set `{assignment}` must look like path.to.field=value"))?;
+    let value: Value = serde_json::from_str(raw.trim())
+        .or_else(|_| serde_json::from_str(&format!("\"{}\"", raw.trim())))
+        .with_context(|| format!("--set {path}: cannot read the value `{raw}`"))?;
+    let mut tree = serde_json::to_value(case)?;
+    let mut node = &mut tree;
+    let mut walked = Vec::new();
+    for key in path.split('.') {
+        let here = if walked.is_empty() {
+            "the case".to_string()
+        } else {
+            format!("`{}`", walked.join("."))
+        };
+        node = match node {
+            Value::Object(map) => {
+                let known: Vec<String> = map.keys().cloned().collect();
+                map.get_mut(key).ok_or_else(|| {
+                    anyhow!(
+                        "--set {path}: {here} has no field `{key}`; it has {}",
+                        known.join(", ")
+                    )
+                })?
+            }
+            Value::Array(items) => {
+                let len = items.len();
+                let index: usize = key.parse().map_err(|_| {
+                    anyhow!("--set {path}: {here} is a list; `{key}` is not an index")
+                })?;
+                items.get_mut(index).ok_or_else(|| {
+                    anyhow!("--set {path}: {here} has {len} entries, no index {index}")
+                })?
+            }
+            _ => bail!(
+                "--set {path}: {here} is a value, not a struct or list; `{key}` cannot follow it"
+            ),
+        };
+        walked.push(key);
+    }
+    *node = value;
+    serde_json::from_value(tree)
+        .with_context(|| format!("--set {path}={raw}: the case no longer fits its format"))
+}
