@@ -1,0 +1,113 @@
+//! A run writes every output; a blow-up names where it happened and keeps the
+//! last good snapshot.
+
+use std::path::Path;
+
+fn run(args: &[&str]) -> anyhow::Result<()> {
+    let mut all = vec!["sph-cli"];
+    all.extend_from_slice(args);
+    sph_cli::run(all)
+}
+
+fn read_summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("demo");
+    run(&[
+        "demo",
+        "--t-end",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ])
+    .unwrap();
+    for f in [
+        "case.ron",
+        "snapshots.xdmf",
+        "probes.csv",
+        "summary.json",
+        "snapshots/snap_000000.h5",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let summary = read_summary(&out);
+    assert_eq!(summary["exit_state"], "completed");
+    assert_eq!(summary["threads"], 1, "--threads is respected");
+    let snapshots = summary["snapshots"].as_u64().unwrap() as usize;
+    assert_eq!(snapshots, 4, "t = 0, 0.02, 0.04 and the end");
+    // The resolved case reads back as a case.
+    sph_cli::case::load_case_file(&out.join("case.ron")).unwrap();
+    // The last snapshot holds every field, fluid first.
+    let last = out.join(format!("snapshots/snap_{:06}.h5", snapshots - 1));
+    let file = hdf5::File::open(&last).unwrap();
+    let n = file.dataset("particles/id").unwrap().size();
+    assert_eq!(
+        file.dataset("particles/position").unwrap().shape(),
+        vec![n, 2]
+    );
+    assert_eq!(
+        file.dataset("particles/velocity").unwrap().shape(),
+        vec![n, 2]
+    );
+    for name in ["kind", "body", "density", "pressure", "mass"] {
+        assert_eq!(
+            file.dataset(&format!("particles/{name}")).unwrap().size(),
+            n,
+            "{name}"
+        );
+    }
+    let time: f64 = file.attr("time").unwrap().read_scalar().unwrap();
+    assert!(
+        (time - 0.05).abs() < 1e-3,
+        "last snapshot at the end time, got {time}"
+    );
+    // The index lists every snapshot.
+    let xdmf = std::fs::read_to_string(out.join("snapshots.xdmf")).unwrap();
+    assert_eq!(xdmf.matches("<Grid Name=\"t=").count(), snapshots);
+    // probes.csv: a header and one row per snapshot.
+    let probes = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    assert_eq!(probes.lines().count(), 1 + snapshots);
+    assert!(probes.starts_with("t,p_wall"));
+}
+
+#[test]
+fn a_blow_up_names_step_time_particle_and_keeps_the_last_snapshot() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("boom");
+    // A fixed step a hundred times the stable one blows the run up.
+    let err = run(&[
+        "demo",
+        "--t-end",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "fluid.time_step.fixed=0.002",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("step ") && err.contains("t = ") && err.contains("particle "),
+        "{err}"
+    );
+    assert!(err.contains("last good snapshot"), "{err}");
+    let summary = read_summary(&out);
+    assert_eq!(summary["exit_state"], "failed");
+    assert!(out.join("snapshots/snap_000000.h5").is_file());
+    assert!(
+        std::fs::read_dir(out.join("snapshots")).unwrap().all(|e| !e
+            .unwrap()
+            .path()
+            .to_string_lossy()
+            .ends_with(".tmp")),
+        "no half-written snapshot is left"
+    );
+}
