@@ -231,6 +231,26 @@ impl Bodies {
         &self.settings
     }
 
+    /// The fluid accelerations remembered for the modified law's `a_i`
+    /// (empty before the first evaluation). Part of the state a restart needs.
+    pub fn last_fluid_accelerations(&self) -> &[DVec2] {
+        &self.last_accel
+    }
+
+    /// Restores a saved state at time `t`: each body's state (in order; fixed
+    /// and prescribed bodies take theirs from their motion), and the
+    /// remembered fluid accelerations.
+    pub fn restore(&mut self, t: f64, states: &[BodyState], last_accel: Vec<DVec2>) {
+        for (body, s) in self.bodies.iter_mut().zip(states) {
+            if body.dof.is_dynamic() {
+                body.state = *s;
+            }
+        }
+        self.last_accel = last_accel;
+        self.place_prescribed(t);
+        self.place_particles();
+    }
+
     /// Total linear momentum of the dynamic bodies, `Σ M V_g`.
     pub fn momentum(&self) -> DVec2 {
         self.bodies

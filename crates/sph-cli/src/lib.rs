@@ -37,8 +37,13 @@ enum Command {
 
 #[derive(Debug, Args)]
 struct CaseArgs {
-    /// A case name from cases/ or a path to a .ron file.
-    case: String,
+    /// A case name from cases/ or a path to a .ron file (with --resume: the
+    /// run's own case.ron is used and this may be left out).
+    #[arg(required_unless_present = "resume")]
+    case: Option<String>,
+    /// Continue the run in DIR from its last snapshot (bit for bit).
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
     /// Particle spacing, m (overrides fluid.dx; particles are regenerated).
     #[arg(long)]
     dx: Option<f64>,
@@ -84,7 +89,11 @@ pub fn cases_dir() -> PathBuf {
 
 /// Loads a case and applies the command-line overrides.
 fn resolve(args: &CaseArgs) -> Result<case::Case> {
-    let path = case::find_case(&args.case, &cases_dir()).map_err(anyhow::Error::msg)?;
+    let path = match (&args.resume, &args.case) {
+        (Some(dir), _) => dir.join("case.ron"),
+        (None, Some(name)) => case::find_case(name, &cases_dir()).map_err(anyhow::Error::msg)?,
+        (None, None) => anyhow::bail!("name a case, or --resume a run"),
+    };
     let (mut c, _) = case::load_case_file(&path)?;
     if let Some(dx) = args.dx {
         c.fluid.dx = dx;
@@ -136,13 +145,15 @@ where
 
 fn run_with(args: RunArgs) -> Result<()> {
     let case = resolve(&args.case)?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(&case.name));
+    let out = match (&args.case.resume, &args.out) {
+        (Some(dir), _) => dir.clone(),
+        (None, Some(out)) => out.clone(),
+        (None, None) => PathBuf::from("runs").join(&case.name),
+    };
     let opts = run::RunOptions {
         out: out.clone(),
         quiet: args.quiet,
+        resume: args.case.resume.is_some(),
     };
     let go = || run::run_case(&case, &opts);
     let summary = match args.threads {

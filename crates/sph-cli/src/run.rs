@@ -2,95 +2,94 @@
 
 use crate::case::{Case, build};
 use crate::output::probes;
-use crate::output::snapshot::{snapshot_name, write_snapshot};
+use crate::output::snapshot::{read_restart, snapshot_name, write_snapshot};
 use crate::output::summary::Summary;
 use crate::output::xdmf::{Entry, write_xdmf};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use sph_waves::bodies::Bodies;
+use sph_waves::bodies::fluid::Solver;
 use std::io::{BufWriter, IsTerminal, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Options of one run.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Output folder.
-    pub out: std::path::PathBuf,
+    pub out: PathBuf,
     /// No progress bar.
     pub quiet: bool,
+    /// Continue the run in `out` from its last snapshot.
+    pub resume: bool,
 }
 
-/// Runs `case` to its end time, writing everything into `opts.out`.
+/// A run in progress: the simulation and what it has written.
+struct Progress {
+    solver: Solver,
+    bodies: Bodies,
+    entries: Vec<Entry>,
+    probe_file: BufWriter<std::fs::File>,
+    next_output: f64,
+}
+
+/// Runs `case` to its end time, writing everything into `opts.out`, or
+/// continues it from the last snapshot there.
+///
 /// On a blow-up the error names the step, time, particle and position; the
 /// snapshots written so far stay, and `summary.json` records the failure.
+/// Every snapshot forces a neighbour rebuild at the next step, so a resumed
+/// run repeats the uninterrupted one bit for bit.
 pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let dir = &opts.out;
     let snap_dir = dir.join("snapshots");
     std::fs::create_dir_all(&snap_dir)
         .with_context(|| format!("creating {}", snap_dir.display()))?;
     let case_text = ron::ser::to_string_pretty(case, ron::ser::PrettyConfig::default())?;
-    std::fs::write(dir.join("case.ron"), &case_text)?;
-
-    let built = build(case)?;
-    let (mut solver, mut bodies) = (built.solver, built.bodies);
-    let mut probe_file = BufWriter::new(std::fs::File::create(dir.join("probes.csv"))?);
-    writeln!(probe_file, "{}", probes::header(&case.probes).join(","))?;
+    let mut run = if opts.resume {
+        resume(case, dir)?
+    } else {
+        start(case, dir, &case_text)?
+    };
 
     let bar = progress_bar(case.time.end, opts.quiet);
-    let mut entries = Vec::new();
-    let n_total = solver.particles().len() + bodies.particles().len();
-    let output = |solver: &mut sph_waves::bodies::fluid::Solver,
-                  bodies: &sph_waves::bodies::Bodies,
-                  entries: &mut Vec<Entry>,
-                  probe_file: &mut BufWriter<std::fs::File>|
-     -> Result<()> {
-        let index = entries.len();
-        write_snapshot(&snap_dir, index, solver, bodies, &case_text)?;
-        entries.push(Entry {
-            time: solver.clock().time,
-            file: snapshot_name(index),
-            count: n_total,
-        });
-        write_xdmf(dir, entries)?;
-        let row = probes::sample(&case.probes, solver, bodies)?;
-        probes::write_row(probe_file, &row)?;
-        probe_file.flush()?;
-        Ok(())
-    };
-    output(&mut solver, &bodies, &mut entries, &mut probe_file)?;
-
     let started = Instant::now();
-    let mut next_output = case.time.output_interval;
+    let first_step = run.solver.clock().step;
     let mut failure = None;
-    while solver.clock().time < case.time.end {
-        if let Err(e) = solver.step(&mut bodies) {
+    while run.solver.clock().time < case.time.end {
+        if let Err(e) = run.solver.step(&mut run.bodies) {
             failure = Some(e.to_string());
             break;
         }
-        let t = solver.clock().time;
-        bar.set_position((t / case.time.end * 1000.0) as u64);
-        bar.set_message(format!("t = {t:.4} s, step {}", solver.clock().step));
-        if t >= next_output - 1e-12 || t >= case.time.end {
-            output(&mut solver, &bodies, &mut entries, &mut probe_file)?;
-            while next_output <= t + 1e-12 {
-                next_output += case.time.output_interval;
+        let clock = run.solver.clock();
+        let rate = (clock.step - first_step) as f64 / started.elapsed().as_secs_f64().max(1e-9);
+        bar.set_position((clock.time / case.time.end * 1000.0) as u64);
+        bar.set_message(format!(
+            "t = {:.4} s, step {}, {rate:.0} steps/s",
+            clock.time, clock.step
+        ));
+        if clock.time >= run.next_output - 1e-12 || clock.time >= case.time.end {
+            write_output(case, dir, &case_text, &mut run)?;
+            while run.next_output <= clock.time + 1e-12 {
+                run.next_output += case.time.output_interval;
             }
         }
     }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let clock = solver.clock();
+    let clock = run.solver.clock();
+    let nf = run.solver.particles().len();
     let summary = Summary {
         case: case.name.clone(),
-        fluid_particles: solver.particles().len(),
-        boundary_particles: bodies.particles().len(),
+        fluid_particles: nf,
+        boundary_particles: run.bodies.particles().len(),
         steps: clock.step,
         evaluations: clock.evaluations,
         simulated_time: clock.time,
         wall_seconds: wall,
-        particle_evaluations_per_second: clock.evaluations as f64 * solver.particles().len() as f64
+        particle_evaluations_per_second: 4.0 * (clock.step - first_step) as f64 * nf as f64
             / wall.max(1e-9),
-        snapshots: entries.len(),
+        snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
         exit_state: if failure.is_some() {
             "failed"
@@ -102,14 +101,100 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     };
     write_summary(dir, &summary)?;
     if let Some(e) = failure {
-        anyhow::bail!(
-            "{e}\nthe last good snapshot is {}",
-            dir.join("snapshots")
-                .join(snapshot_name(entries.len() - 1))
-                .display()
-        );
+        let last = snap_dir.join(snapshot_name(run.entries.len() - 1));
+        anyhow::bail!("{e}\nthe last good snapshot is {}", last.display());
     }
     Ok(summary)
+}
+
+/// A fresh run: the resolved case, the particles, snapshot 0.
+fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
+    std::fs::write(dir.join("case.ron"), case_text)?;
+    let built = build(case)?;
+    let mut probe_file = BufWriter::new(std::fs::File::create(dir.join("probes.csv"))?);
+    writeln!(probe_file, "{}", probes::header(&case.probes).join(","))?;
+    let mut run = Progress {
+        solver: built.solver,
+        bodies: built.bodies,
+        entries: Vec::new(),
+        probe_file,
+        next_output: case.time.output_interval,
+    };
+    write_output(case, dir, case_text, &mut run)?;
+    Ok(run)
+}
+
+/// Continues from the last complete snapshot in `dir`.
+fn resume(case: &Case, dir: &Path) -> Result<Progress> {
+    let snap_dir = dir.join("snapshots");
+    let count = (0..)
+        .take_while(|&k| snap_dir.join(snapshot_name(k)).is_file())
+        .count();
+    anyhow::ensure!(
+        count > 0,
+        "nothing to resume: {} has no snapshots",
+        snap_dir.display()
+    );
+    let last = count - 1;
+    let built = build(case)?;
+    let (mut solver, mut bodies) = (built.solver, built.bodies);
+    let names: Vec<String> = case.bodies.iter().map(|b| b.name.clone()).collect();
+    let restart = read_restart(&snap_dir.join(snapshot_name(last)), &names)?;
+    *solver.particles_mut() = restart.fluid;
+    solver.set_clock(restart.clock);
+    bodies.restore(restart.clock.time, &restart.bodies, restart.last_accel);
+    let n_total = solver.particles().len() + bodies.particles().len();
+    let mut entries = Vec::with_capacity(count);
+    for k in 0..count {
+        let file = hdf5::File::open(snap_dir.join(snapshot_name(k)))?;
+        entries.push(Entry {
+            time: file.attr("time")?.read_scalar()?,
+            file: snapshot_name(k),
+            count: n_total,
+        });
+    }
+    // Keep the header and one probe row per kept snapshot, then append.
+    let probe_path = dir.join("probes.csv");
+    let text = std::fs::read_to_string(&probe_path).unwrap_or_default();
+    let kept: Vec<&str> = text.lines().take(1 + count).collect();
+    std::fs::write(&probe_path, kept.join("\n") + "\n")?;
+    let probe_file = BufWriter::new(std::fs::OpenOptions::new().append(true).open(&probe_path)?);
+    let t = restart.clock.time;
+    let mut next_output = case.time.output_interval;
+    while next_output <= t + 1e-12 {
+        next_output += case.time.output_interval;
+    }
+    Ok(Progress {
+        solver,
+        bodies,
+        entries,
+        probe_file,
+        next_output,
+    })
+}
+
+/// Snapshot, index and probe row at the current time.
+fn write_output(case: &Case, dir: &Path, case_text: &str, run: &mut Progress) -> Result<()> {
+    let index = run.entries.len();
+    write_snapshot(
+        &dir.join("snapshots"),
+        index,
+        &run.solver,
+        &run.bodies,
+        case_text,
+    )?;
+    let count = run.solver.particles().len() + run.bodies.particles().len();
+    run.entries.push(Entry {
+        time: run.solver.clock().time,
+        file: snapshot_name(index),
+        count,
+    });
+    write_xdmf(dir, &run.entries)?;
+    let row = probes::sample(&case.probes, &mut run.solver, &run.bodies)?;
+    probes::write_row(&mut run.probe_file, &row)?;
+    run.probe_file.flush()?;
+    run.solver.invalidate_neighbours();
+    Ok(())
 }
 
 fn write_summary(dir: &Path, summary: &Summary) -> Result<()> {

@@ -302,6 +302,13 @@ impl Solver {
         self.clock
     }
 
+    /// Forces a neighbour rebuild (and re-sort) at the next step. A run does
+    /// this at every snapshot, so that a run resumed from that snapshot, which
+    /// must rebuild, repeats the uninterrupted run bit for bit.
+    pub fn invalidate_neighbours(&mut self) {
+        self.neighbours.invalidate();
+    }
+
     /// Sets the clock, for a resumed run.
     pub fn set_clock(&mut self, clock: Clock) {
         self.clock = clock;

@@ -1,9 +1,10 @@
 //! HDF5 snapshots, written atomically.
 
 use anyhow::{Context, Result};
+use glam::DVec2;
 use hdf5::types::VarLenUnicode;
-use sph_waves::bodies::Bodies;
-use sph_waves::bodies::fluid::Solver;
+use sph_waves::bodies::fluid::{Clock, Particles, Solver};
+use sph_waves::bodies::{Bodies, BodyState};
 use std::path::{Path, PathBuf};
 
 /// The file name of snapshot `index`.
@@ -90,6 +91,12 @@ fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) ->
     let mass: Vec<f64> = fluid.mass.iter().chain(&solid.mass).copied().collect();
     dataset1(&g, "mass", &mass)?;
 
+    // What a restart needs beyond the particles: the modified law's memory.
+    let state = file.create_group("state")?;
+    let accel = bodies.last_fluid_accelerations();
+    let flat_accel: Vec<f64> = accel.iter().flat_map(|v| [v.x, v.y]).collect();
+    dataset2(&state, "last_fluid_acceleration", &flat_accel, accel.len())?;
+
     let bg = file.create_group("bodies")?;
     for b in bodies.bodies() {
         let group = bg.create_group(&b.name)?;
@@ -102,6 +109,83 @@ fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) ->
         scalar(&group, "torque", b.step_torque)?;
     }
     Ok(())
+}
+
+/// A snapshot read back for a restart.
+#[derive(Debug, Clone)]
+pub struct Restart {
+    /// Fluid particles, in their stored order.
+    pub fluid: Particles,
+    /// Each body's state, in case order.
+    pub bodies: Vec<BodyState>,
+    /// The modified law's remembered fluid accelerations.
+    pub last_accel: Vec<DVec2>,
+    /// The clock at the snapshot.
+    pub clock: Clock,
+}
+
+/// Reads snapshot `path` for a restart; `names` are the case's bodies in order.
+pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
+    let file = hdf5::File::open(path).with_context(|| format!("opening {}", path.display()))?;
+    let nf = file.attr("fluid_count")?.read_scalar::<u64>()? as usize;
+    let g = file.group("particles")?;
+    let vec2 = |name: &str, rows: usize| -> Result<Vec<DVec2>> {
+        let raw: Vec<f64> = g.dataset(name)?.read_raw()?;
+        Ok(raw
+            .chunks_exact(2)
+            .take(rows)
+            .map(|c| DVec2::new(c[0], c[1]))
+            .collect())
+    };
+    let take = |v: Vec<f64>| v.into_iter().take(nf).collect::<Vec<f64>>();
+    let fluid = Particles {
+        id: g
+            .dataset("id")?
+            .read_raw::<u32>()?
+            .into_iter()
+            .take(nf)
+            .collect(),
+        pos: vec2("position", nf)?,
+        vel: vec2("velocity", nf)?,
+        rho: take(g.dataset("density")?.read_raw()?),
+        mass: take(g.dataset("mass")?.read_raw()?),
+    };
+    let state = file.group("state")?;
+    let ds = state.dataset("last_fluid_acceleration")?;
+    let rows = ds.shape().first().copied().unwrap_or(0);
+    let raw: Vec<f64> = if rows > 0 { ds.read_raw()? } else { Vec::new() };
+    let last_accel = raw
+        .chunks_exact(2)
+        .map(|c| DVec2::new(c[0], c[1]))
+        .collect();
+    let bg = file.group("bodies")?;
+    let mut bodies = Vec::with_capacity(names.len());
+    for name in names {
+        let b = bg
+            .group(name)
+            .with_context(|| format!("{} has no body `{name}`", path.display()))?;
+        let v = |a: &str| -> Result<DVec2> {
+            let x: Vec<f64> = b.attr(a)?.read_raw()?;
+            Ok(DVec2::new(x[0], x[1]))
+        };
+        bodies.push(BodyState {
+            cog: v("cog")?,
+            angle: b.attr("angle")?.read_scalar()?,
+            vel: v("velocity")?,
+            omega: b.attr("omega")?.read_scalar()?,
+        });
+    }
+    let clock = Clock {
+        time: file.attr("time")?.read_scalar()?,
+        step: file.attr("step")?.read_scalar()?,
+        evaluations: file.attr("evaluations")?.read_scalar()?,
+    };
+    Ok(Restart {
+        fluid,
+        bodies,
+        last_accel,
+        clock,
+    })
 }
 
 fn scalar<T: hdf5::H5Type>(loc: &hdf5::Location, name: &str, v: T) -> Result<()> {
