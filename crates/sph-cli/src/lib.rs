@@ -11,6 +11,8 @@ pub mod run;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 pub use sph_waves as waves;
 
@@ -119,6 +121,16 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
+    run_until(args, Arc::new(AtomicBool::new(false)))
+}
+
+/// [`run`], stopping a simulation cleanly (final snapshot, `interrupted`
+/// in the summary) once `stop` is set; `main` sets it on Ctrl-C.
+pub fn run_until<I, T>(args: I, stop: Arc<AtomicBool>) -> Result<()>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
     let mut args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
     // `sph-cli CASE …` means `sph-cli run CASE …`.
     let first = args.get(1).and_then(|a| a.to_str()).unwrap_or("");
@@ -139,11 +151,11 @@ where
             Ok(())
         }
         Command::Check(args) => check(&resolve(&args)?),
-        Command::Run(args) => run_with(args),
+        Command::Run(args) => run_with(args, stop),
     }
 }
 
-fn run_with(args: RunArgs) -> Result<()> {
+fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
     let case = resolve(&args.case)?;
     let out = match (&args.case.resume, &args.out) {
         (Some(dir), _) => dir.clone(),
@@ -154,6 +166,7 @@ fn run_with(args: RunArgs) -> Result<()> {
         out: out.clone(),
         quiet: args.quiet,
         resume: args.case.resume.is_some(),
+        stop,
     };
     let go = || run::run_case(&case, &opts);
     let summary = match args.threads {
@@ -164,7 +177,13 @@ fn run_with(args: RunArgs) -> Result<()> {
             .install(go)?,
         None => go()?,
     };
-    if !args.quiet {
+    if summary.exit_state == "interrupted" {
+        eprintln!(
+            "interrupted at t = {:.4} s; a final snapshot is written. Continue with: sph-cli run --resume {}",
+            summary.simulated_time,
+            out.display()
+        );
+    } else if !args.quiet {
         println!(
             "{}: {} fluid + {} boundary particles, {} steps to t = {:.4} s in {:.1} s ({:.2e} particle-evaluations/s); output in {}",
             summary.case,

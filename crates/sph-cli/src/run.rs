@@ -11,6 +11,8 @@ use sph_waves::bodies::Bodies;
 use sph_waves::bodies::fluid::Solver;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Options of one run.
@@ -22,6 +24,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Continue the run in `out` from its last snapshot.
     pub resume: bool,
+    /// Set (by Ctrl-C) to stop after the current step with a final snapshot.
+    pub stop: Arc<AtomicBool>,
 }
 
 /// A run in progress: the simulation and what it has written.
@@ -56,7 +60,20 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let started = Instant::now();
     let first_step = run.solver.clock().step;
     let mut failure = None;
+    let mut interrupted = false;
     while run.solver.clock().time < case.time.end {
+        if opts.stop.load(Ordering::Relaxed) {
+            // Ctrl-C: a final snapshot, from which --resume continues.
+            if run
+                .entries
+                .last()
+                .is_none_or(|e| e.time < run.solver.clock().time)
+            {
+                write_output(case, dir, &case_text, &mut run)?;
+            }
+            interrupted = true;
+            break;
+        }
         if let Err(e) = run.solver.step(&mut run.bodies) {
             failure = Some(e.to_string());
             break;
@@ -91,10 +108,10 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
             / wall.max(1e-9),
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
-        exit_state: if failure.is_some() {
-            "failed"
-        } else {
-            "completed"
+        exit_state: match (&failure, interrupted) {
+            (Some(_), _) => "failed",
+            (None, true) => "interrupted",
+            (None, false) => "completed",
         }
         .into(),
         error: failure.clone(),

@@ -111,3 +111,31 @@ fn a_blow_up_names_step_time_particle_and_keeps_the_last_snapshot() {
         "no half-written snapshot is left"
     );
 }
+
+#[test]
+fn a_stop_request_writes_a_final_snapshot_and_can_be_resumed() {
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicBool;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("stopped");
+    // Set before the run: it stops after its first snapshot, as Ctrl-C would.
+    let stop = Arc::new(AtomicBool::new(true));
+    sph_cli::run_until(
+        [
+            "sph-cli",
+            "demo",
+            "--t-end",
+            "0.05",
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ],
+        stop,
+    )
+    .unwrap();
+    let summary = read_summary(&out);
+    assert_eq!(summary["exit_state"], "interrupted");
+    assert!(out.join("snapshots/snap_000000.h5").is_file());
+    run(&["run", "--resume", out.to_str().unwrap(), "--quiet"]).unwrap();
+    assert_eq!(read_summary(&out)["exit_state"], "completed");
+}
