@@ -58,6 +58,10 @@ pub enum Surface {
     SolidInside,
     /// `dx/2` outside a closed outline: a container, with the water inside.
     SolidOutside,
+    /// `dx/2` to the left of an open polyline's direction of travel, where the solid is.
+    SolidLeft,
+    /// `dx/2` to the right of an open polyline's direction of travel, where the solid is.
+    SolidRight,
 }
 
 impl BodySpec {
@@ -157,12 +161,28 @@ impl Bodies {
                     ),
                 });
             }
-            let inset = match spec.surface {
-                Surface::OnOutline => 0.0,
-                Surface::SolidInside => 0.5 * fluid.dx,
-                Surface::SolidOutside => -0.5 * fluid.dx,
+            let closed = spec.shape.area_centroid().is_some();
+            let half = 0.5 * fluid.dx;
+            let points = match (spec.surface, closed) {
+                (Surface::OnOutline, _) => spec.shape.boundary_points(ds),
+                (Surface::SolidInside, true) => spec.shape.inset_points(half, ds),
+                (Surface::SolidOutside, true) => spec.shape.inset_points(-half, ds),
+                (Surface::SolidLeft, false) => spec.shape.shifted_points(half, ds),
+                (Surface::SolidRight, false) => spec.shape.shifted_points(-half, ds),
+                (surface, _) => {
+                    return Err(BodyError::InvalidShape {
+                        body: spec.name,
+                        reason: format!(
+                            "surface {surface:?} needs {} outline",
+                            if closed {
+                                "an open (Polyline)"
+                            } else {
+                                "a closed (Box, Polygon, Wedge)"
+                            }
+                        ),
+                    });
+                }
             };
-            let points = spec.shape.inset_points(inset, ds);
             let cog = spec
                 .cog
                 .unwrap_or_else(|| match spec.shape.area_centroid() {
@@ -170,15 +190,20 @@ impl Bodies {
                     None => points.iter().copied().sum::<DVec2>() / points.len() as f64,
                 });
             let start = particles.len();
+            let surface_velocity = if let Dof::Sliding(v) = spec.dof {
+                v
+            } else {
+                DVec2::ZERO
+            };
             for p in points {
                 particles.pos.push(p);
-                particles.vel.push(DVec2::ZERO);
+                particles.vel.push(surface_velocity);
                 particles.local.push(p - cog);
                 particles.body.push(k as u32);
                 particles.mass.push(m_b);
             }
             let (vel, omega) = match spec.dof {
-                Dof::Fixed | Dof::Prescribed(_) => (DVec2::ZERO, 0.0),
+                Dof::Fixed | Dof::Prescribed(_) | Dof::Sliding(_) => (DVec2::ZERO, 0.0),
                 Dof::Heave => (DVec2::new(0.0, spec.velocity.y), 0.0),
                 Dof::Roll => (DVec2::ZERO, spec.omega),
                 Dof::Free => (spec.velocity, spec.omega),
@@ -272,7 +297,7 @@ impl Bodies {
     fn place_particles(&mut self) {
         let p = &mut self.particles;
         for body in &self.bodies {
-            if matches!(body.dof, Dof::Fixed) {
+            if matches!(body.dof, Dof::Fixed | Dof::Sliding(_)) {
                 continue;
             }
             let s = body.state;

@@ -55,6 +55,9 @@ impl Motion for SinusoidalMotion {
 pub enum Dof {
     /// Does not move (walls, piles).
     Fixed,
+    /// Does not move, but its surface slides at this velocity (a cavity's
+    /// lid, a belt): the no-slip viscous term sees it.
+    Sliding(DVec2),
     /// Moves as given; feels the fluid but is not pushed by it (a paddle).
     Prescribed(Arc<dyn Motion>),
     /// Vertical translation only (the wedge, the pile-supported breakwater).
@@ -74,7 +77,7 @@ impl Dof {
     /// Masks an acceleration and angular acceleration to the free directions.
     pub fn mask(&self, accel: DVec2, alpha: f64) -> (DVec2, f64) {
         match self {
-            Dof::Fixed | Dof::Prescribed(_) => (DVec2::ZERO, 0.0),
+            Dof::Fixed | Dof::Prescribed(_) | Dof::Sliding(_) => (DVec2::ZERO, 0.0),
             Dof::Heave => (DVec2::new(0.0, accel.y), 0.0),
             Dof::Roll => (DVec2::ZERO, alpha),
             Dof::Free => (accel, alpha),

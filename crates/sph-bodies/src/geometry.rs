@@ -120,6 +120,17 @@ impl Shape {
         polyline_points(&offset_polygon(&v, inset), true, ds)
     }
 
+    /// Boundary particles along an open polyline moved `shift` to the left of
+    /// its direction of travel (negative: to the right). A closed outline is
+    /// returned unmoved.
+    pub fn shifted_points(&self, shift: f64, ds: f64) -> Vec<DVec2> {
+        let (v, closed) = self.outline();
+        if closed || shift == 0.0 {
+            return polyline_points(&v, closed, ds);
+        }
+        polyline_points(&offset_polyline(&v, shift), false, ds)
+    }
+
     /// Area and centroid of a closed outline (shoelace formula); `None` for a polyline.
     pub fn area_centroid(&self) -> Option<(f64, DVec2)> {
         let (v, closed) = self.outline();
@@ -181,6 +192,26 @@ pub fn offset_polygon(v: &[DVec2], d: f64) -> Vec<DVec2> {
             let (n1, n2) = (inward(prev, here), inward(here, next));
             let mitre = (n1 + n2) / (1.0 + n1.dot(n2));
             here + d * mitre
+        })
+        .collect()
+}
+
+/// An open polyline with every segment moved `d` to its left (negative `d`:
+/// to its right), interior corners joined by mitres.
+pub fn offset_polyline(v: &[DVec2], d: f64) -> Vec<DVec2> {
+    let n = v.len();
+    let left = |a: DVec2, b: DVec2| (b - a).normalize().perp();
+    (0..n)
+        .map(|k| {
+            let normal = if k == 0 {
+                left(v[0], v[1])
+            } else if k == n - 1 {
+                left(v[n - 2], v[n - 1])
+            } else {
+                let (n1, n2) = (left(v[k - 1], v[k]), left(v[k], v[k + 1]));
+                (n1 + n2) / (1.0 + n1.dot(n2))
+            };
+            v[k] + d * normal
         })
         .collect()
 }
@@ -279,6 +310,25 @@ mod tests {
         // Clockwise input gives the same interior.
         let cw: Vec<DVec2> = b.outline().0.into_iter().rev().collect();
         assert!(offset_polygon(&cw, 0.1).iter().all(|p| b.contains(*p)));
+    }
+
+    #[test]
+    fn polyline_shifts_to_its_left() {
+        // Down the left wall, along the floor, up the right wall: the solid is
+        // on the right of travel, so a shift of −d moves the wall into it.
+        let tank = [
+            DVec2::new(0.0, 1.0),
+            DVec2::ZERO,
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 1.0),
+        ];
+        let out = offset_polyline(&tank, -0.1);
+        assert!((out[0] - DVec2::new(-0.1, 1.0)).length() < 1e-12, "{out:?}");
+        assert!(
+            (out[1] - DVec2::new(-0.1, -0.1)).length() < 1e-12,
+            "{out:?}"
+        );
+        assert!((out[3] - DVec2::new(1.1, 1.0)).length() < 1e-12, "{out:?}");
     }
 
     #[test]

@@ -210,7 +210,20 @@ fn check(case: &case::Case) -> Result<()> {
         .iter()
         .map(|f| f.max.y - f.min.y)
         .fold(0.0, f64::max);
-    let u_ref = (2.0 * g * depth).sqrt();
+    // The speed scale: free fall over the water's depth, or the fastest
+    // moving wall or body.
+    let body_speed = case
+        .bodies
+        .iter()
+        .map(|b| match b.motion {
+            case::Motion::Sliding { velocity } => velocity.length(),
+            case::Motion::Sinusoidal(m) => {
+                m.amplitude.length() * 2.0 * std::f64::consts::PI / m.period
+            }
+            _ => b.velocity.length(),
+        })
+        .fold(0.0, f64::max);
+    let u_ref = (2.0 * g * depth).sqrt().max(body_speed);
     let dt = s
         .time_step
         .fixed

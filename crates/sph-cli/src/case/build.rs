@@ -147,14 +147,14 @@ fn check_overlaps(case: &Case) -> Result<(), Problem> {
         .bodies
         .iter()
         .enumerate()
-        .filter(|(_, b)| b.motion == Motion::Fixed)
+        .filter(|(_, b)| matches!(b.motion, Motion::Fixed | Motion::Sliding { .. }))
         .map(|(k, b)| (k, b.shape.boundary_points(dx)))
         .collect();
     for (k, b) in case
         .bodies
         .iter()
         .enumerate()
-        .filter(|(_, b)| b.motion != Motion::Fixed)
+        .filter(|(_, b)| !matches!(b.motion, Motion::Fixed | Motion::Sliding { .. }))
     {
         let points = b.shape.boundary_points(dx);
         for (w, wall_points) in &walls {
@@ -210,6 +210,7 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
             shape: b.shape.clone(),
             dof: match b.motion {
                 Motion::Fixed => Dof::Fixed,
+                Motion::Sliding { velocity } => Dof::Sliding(velocity),
                 Motion::Sinusoidal(m) => Dof::Prescribed(Arc::new(m)),
                 Motion::Heave => Dof::Heave,
                 Motion::Roll => Dof::Roll,

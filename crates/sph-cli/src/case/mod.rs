@@ -75,6 +75,11 @@ pub struct Fill {
 pub enum Motion {
     /// A wall or pile.
     Fixed,
+    /// A fixed wall whose surface slides at `velocity` (a cavity's lid).
+    Sliding {
+        /// Surface velocity, m/s.
+        velocity: DVec2,
+    },
     /// A forced sinusoidal translation (a paddle).
     Sinusoidal(SinusoidalMotion),
     /// Vertical translation only.
