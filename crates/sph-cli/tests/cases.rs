@@ -59,7 +59,10 @@ fn missing_field_is_named() {
 #[test]
 fn wrong_type_is_located() {
     let e = error_of(&GOOD.replace("dx: 0.01", "dx: \"fine\""));
-    assert!(e.starts_with("bad.ron:4:"), "{e}");
+    assert!(
+        e.starts_with("bad.ron:4:") && e.contains("field `dx`"),
+        "{e}"
+    );
 }
 
 #[test]

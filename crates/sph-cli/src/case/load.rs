@@ -95,7 +95,7 @@ pub fn parse_case(text: &str, file: &Path) -> Result<Case, CaseError> {
                     .as_ref()
                     .map_or(field.to_string(), |o| format!("{o}.{field}")),
             ),
-            _ => None,
+            _ => field_before(text, e.span.start.line, e.span.start.col),
         };
         CaseError {
             file: file.to_path_buf(),
@@ -111,6 +111,31 @@ pub fn parse_case(text: &str, file: &Path) -> Result<Case, CaseError> {
         message,
     })?;
     Ok(case)
+}
+
+/// The name of the field whose value starts at (line, col): the last
+/// `name:` before that position.
+fn field_before(text: &str, line: usize, col: usize) -> Option<String> {
+    let mut before = String::new();
+    for (i, l) in text.lines().enumerate().take(line) {
+        if i + 1 == line {
+            before.push_str(&l.chars().take(col.saturating_sub(1)).collect::<String>());
+        } else {
+            before.push_str(l);
+            before.push('\n');
+        }
+    }
+    let colon = before.rfind(':')?;
+    let name: String = before[..colon]
+        .chars()
+        .rev()
+        .skip_while(|c| c.is_whitespace())
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    (!name.is_empty()).then_some(name)
 }
 
 /// Where a field's last path segment first appears as `name:` in the text.
