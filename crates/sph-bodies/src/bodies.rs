@@ -309,6 +309,27 @@ impl Bodies {
         }
     }
 
+    /// Chooses the fluid's viscous model for the solid–fluid interactions.
+    fn with_viscosity<K: Kernel>(
+        &self,
+        kernel: K,
+        stage: &Stage<'_>,
+        a_fluid: &[DVec2],
+    ) -> Vec<SolidContribution> {
+        let (s, h) = (stage.settings, kernel.h());
+        match s.viscosity {
+            Viscosity::LoShao { eta_over_h } => {
+                self.interact(kernel, LoShao::new(s.nu, eta_over_h, h), stage, a_fluid)
+            }
+            Viscosity::Artificial { alpha } => self.interact(
+                kernel,
+                ArtificialViscosity::new(alpha, s.c0, h),
+                stage,
+                a_fluid,
+            ),
+        }
+    }
+
     /// The solid–fluid interactions of every boundary particle, body by
     /// body: each body's force law is dispatched once, and its particles are
     /// evaluated in parallel.
@@ -463,47 +484,9 @@ impl Coupling for Bodies {
         let a_fluid = std::mem::take(&mut self.last_accel);
         let s = stage.settings;
         let h = s.h();
-        let contributions = match (s.kernel, s.viscosity) {
-            (KernelKind::CubicSpline, Viscosity::LoShao { eta_over_h }) => self.interact(
-                CubicSpline::new(h),
-                LoShao {
-                    nu: s.nu,
-                    eta2: (eta_over_h * h).powi(2),
-                },
-                stage,
-                &a_fluid,
-            ),
-            (KernelKind::WendlandC2, Viscosity::LoShao { eta_over_h }) => self.interact(
-                WendlandC2::new(h),
-                LoShao {
-                    nu: s.nu,
-                    eta2: (eta_over_h * h).powi(2),
-                },
-                stage,
-                &a_fluid,
-            ),
-            (KernelKind::CubicSpline, Viscosity::Artificial { alpha }) => self.interact(
-                CubicSpline::new(h),
-                ArtificialViscosity {
-                    alpha,
-                    c0: s.c0,
-                    h,
-                    eta2: 0.01 * h * h,
-                },
-                stage,
-                &a_fluid,
-            ),
-            (KernelKind::WendlandC2, Viscosity::Artificial { alpha }) => self.interact(
-                WendlandC2::new(h),
-                ArtificialViscosity {
-                    alpha,
-                    c0: s.c0,
-                    h,
-                    eta2: 0.01 * h * h,
-                },
-                stage,
-                &a_fluid,
-            ),
+        let contributions = match s.kernel {
+            KernelKind::CubicSpline => self.with_viscosity(CubicSpline::new(h), stage, &a_fluid),
+            KernelKind::WendlandC2 => self.with_viscosity(WendlandC2::new(h), stage, &a_fluid),
         };
         // Scatter to the fluid and reduce per body, both in a fixed order.
         for c in &contributions {

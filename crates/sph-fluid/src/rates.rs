@@ -124,19 +124,11 @@ fn with_viscosity<K: Kernel>(
     };
     match settings.viscosity {
         Viscosity::LoShao { eta_over_h } => {
-            let visc = LoShao {
-                nu: settings.nu,
-                eta2: (eta_over_h * h).powi(2),
-            };
+            let visc = LoShao::new(settings.nu, eta_over_h, h);
             pair_loop(kernel, visc, consts, particles, pressure, list, bbox, rates)
         }
         Viscosity::Artificial { alpha } => {
-            let visc = ArtificialViscosity {
-                alpha,
-                c0: settings.c0,
-                h,
-                eta2: 0.01 * h * h,
-            };
+            let visc = ArtificialViscosity::new(alpha, settings.c0, h);
             pair_loop(kernel, visc, consts, particles, pressure, list, bbox, rates)
         }
     }

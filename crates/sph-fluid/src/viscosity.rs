@@ -38,6 +38,16 @@ pub struct LoShao {
     pub eta2: f64,
 }
 
+impl LoShao {
+    /// Eq. 10 with kinematic viscosity `nu` and `η = eta_over_h · h`.
+    pub fn new(nu: f64, eta_over_h: f64, h: f64) -> Self {
+        Self {
+            nu,
+            eta2: (eta_over_h * h).powi(2),
+        }
+    }
+}
+
 impl ViscousTerm for LoShao {
     #[inline]
     fn pair(&self, p: &ViscousPair) -> DVec2 {
@@ -63,6 +73,18 @@ pub struct ArtificialViscosity {
     pub h: f64,
     /// `η² = 0.01 h²`.
     pub eta2: f64,
+}
+
+impl ArtificialViscosity {
+    /// Coefficient `alpha`, sound speed `c0`, smoothing length `h`, `η = 0.1 h`.
+    pub fn new(alpha: f64, c0: f64, h: f64) -> Self {
+        Self {
+            alpha,
+            c0,
+            h,
+            eta2: 0.01 * h * h,
+        }
+    }
 }
 
 impl ViscousTerm for ArtificialViscosity {
