@@ -5,5 +5,16 @@
 //! gauges and the Goda–Suzuki reflection analysis.
 //!
 //! It stands on [`sph_bodies`]: the paddle is a prescribed-motion body.
+//!
+//! | piece | where |
+//! |---|---|
+//! | dispersion relation (Newton) | [`dispersion::wavenumber`], [`dispersion::LinearWave`] |
+//! | Biésel piston transfer function | [`dispersion::piston_height_over_stroke`] |
+//! | piston paddle with a smooth ramp | [`paddle::PistonPaddle`] |
+//! | Goda–Suzuki two-gauge analysis | [`reflection::goda_suzuki`], [`reflection::harmonic_fit`] |
+
+pub mod dispersion;
+pub mod paddle;
+pub mod reflection;
 
 pub use sph_bodies as bodies;
