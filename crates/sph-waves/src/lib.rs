@@ -12,9 +12,15 @@
 //! | Biésel piston transfer function | [`dispersion::piston_height_over_stroke`] |
 //! | piston paddle with a smooth ramp | [`paddle::PistonPaddle`] |
 //! | Goda–Suzuki two-gauge analysis | [`reflection::goda_suzuki`], [`reflection::harmonic_fit`] |
+//! | sponge layer, Eq. 19–21 | [`sponge::SpongeLayer`] |
+//! | free-surface gauge | [`gauge::surface_height`] |
+//! | walls, bodies and sponges as one coupling | [`flume::Flume`] |
 
 pub mod dispersion;
+pub mod flume;
+pub mod gauge;
 pub mod paddle;
 pub mod reflection;
+pub mod sponge;
 
 pub use sph_bodies as bodies;
