@@ -201,7 +201,7 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
 
 fn check(case: &case::Case) -> Result<()> {
     let built = case::build(case)?;
-    let (solver, bodies) = (built.solver, built.bodies);
+    let (solver, bodies) = (built.solver, built.flume.bodies);
     let s = solver.settings();
     let h = s.h();
     let g = s.gravity.length();

@@ -7,8 +7,8 @@ use crate::output::summary::Summary;
 use crate::output::xdmf::{Entry, write_xdmf};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use sph_waves::bodies::Bodies;
 use sph_waves::bodies::fluid::Solver;
+use sph_waves::flume::Flume;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -31,7 +31,7 @@ pub struct RunOptions {
 /// A run in progress: the simulation and what it has written.
 struct Progress {
     solver: Solver,
-    bodies: Bodies,
+    flume: Flume,
     entries: Vec<Entry>,
     probe_file: BufWriter<std::fs::File>,
     next_output: f64,
@@ -74,7 +74,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
             interrupted = true;
             break;
         }
-        if let Err(e) = run.solver.step(&mut run.bodies) {
+        if let Err(e) = run.solver.step(&mut run.flume) {
             failure = Some(e.to_string());
             break;
         }
@@ -99,7 +99,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let summary = Summary {
         case: case.name.clone(),
         fluid_particles: nf,
-        boundary_particles: run.bodies.particles().len(),
+        boundary_particles: run.flume.bodies.particles().len(),
         steps: clock.step,
         evaluations: clock.evaluations,
         simulated_time: clock.time,
@@ -132,7 +132,7 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
     writeln!(probe_file, "{}", probes::header(&case.probes).join(","))?;
     let mut run = Progress {
         solver: built.solver,
-        bodies: built.bodies,
+        flume: built.flume,
         entries: Vec::new(),
         probe_file,
         next_output: case.time.output_interval,
@@ -154,13 +154,15 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     );
     let last = count - 1;
     let built = build(case)?;
-    let (mut solver, mut bodies) = (built.solver, built.bodies);
+    let (mut solver, mut flume) = (built.solver, built.flume);
     let names: Vec<String> = case.bodies.iter().map(|b| b.name.clone()).collect();
     let restart = read_restart(&snap_dir.join(snapshot_name(last)), &names)?;
     *solver.particles_mut() = restart.fluid;
     solver.set_clock(restart.clock);
-    bodies.restore(restart.clock.time, &restart.bodies, restart.last_accel);
-    let n_total = solver.particles().len() + bodies.particles().len();
+    flume
+        .bodies
+        .restore(restart.clock.time, &restart.bodies, restart.last_accel);
+    let n_total = solver.particles().len() + flume.bodies.particles().len();
     let mut entries = Vec::with_capacity(count);
     for k in 0..count {
         let file = hdf5::File::open(snap_dir.join(snapshot_name(k)))?;
@@ -183,7 +185,7 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     }
     Ok(Progress {
         solver,
-        bodies,
+        flume,
         entries,
         probe_file,
         next_output,
@@ -197,17 +199,17 @@ fn write_output(case: &Case, dir: &Path, case_text: &str, run: &mut Progress) ->
         &dir.join("snapshots"),
         index,
         &run.solver,
-        &run.bodies,
+        &run.flume.bodies,
         case_text,
     )?;
-    let count = run.solver.particles().len() + run.bodies.particles().len();
+    let count = run.solver.particles().len() + run.flume.bodies.particles().len();
     run.entries.push(Entry {
         time: run.solver.clock().time,
         file: snapshot_name(index),
         count,
     });
     write_xdmf(dir, &run.entries)?;
-    let row = probes::sample(&case.probes, &mut run.solver, &run.bodies)?;
+    let row = probes::sample(case, &mut run.solver, &run.flume.bodies)?;
     probes::write_row(&mut run.probe_file, &row)?;
     run.probe_file.flush()?;
     run.solver.invalidate_neighbours();

@@ -30,7 +30,12 @@ impl Coupling for Flume {
         self.bodies.write_ode(t, y);
     }
 
-    fn stage_rates(&mut self, stage: &Stage<'_>, rates: &mut FluidRates, ode_rates: &mut [f64]) -> Result<(), HookError> {
+    fn stage_rates(
+        &mut self,
+        stage: &Stage<'_>,
+        rates: &mut FluidRates,
+        ode_rates: &mut [f64],
+    ) -> Result<(), HookError> {
         self.bodies.stage_rates(stage, rates, ode_rates)
     }
 

@@ -25,9 +25,14 @@ pub fn surface_height<K: Kernel>(
 ) -> Option<f64> {
     let fraction = |y: f64| {
         let mut c = 0.0;
-        grid.for_each_within(positions, DVec2::new(x, y), kernel.support_radius(), |j, _, r| {
-            c += volumes[j] * kernel.value(r);
-        });
+        grid.for_each_within(
+            positions,
+            DVec2::new(x, y),
+            kernel.support_radius(),
+            |j, _, r| {
+                c += volumes[j] * kernel.value(r);
+            },
+        );
         c
     };
     let n = ((y_max - y_min) / dy).ceil().max(1.0) as usize;

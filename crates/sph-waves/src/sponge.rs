@@ -73,7 +73,8 @@ impl SpongeLayer {
 
     /// `b`, the given one or `1 + 10/i_s`.
     pub fn b(&self, dx: f64) -> f64 {
-        self.b.unwrap_or(1.0 + 10.0 / self.particles_per_wavelength(dx))
+        self.b
+            .unwrap_or(1.0 + 10.0 / self.particles_per_wavelength(dx))
     }
 
     /// Distance from the layer's end, or `None` outside the layer.
@@ -111,7 +112,11 @@ impl SpongeLayer {
 
     /// Checks the numbers, naming the first bad field.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        for (name, v) in [("width", self.width), ("wavelength", self.wavelength), ("a", self.a)] {
+        for (name, v) in [
+            ("width", self.width),
+            ("wavelength", self.wavelength),
+            ("a", self.a),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err((name, format!("must be finite and positive, got {v}")));
             }
@@ -127,7 +132,10 @@ impl SpongeLayer {
         if let SpongeModel::TimeConsistent { reference_dt } = self.model
             && !(reference_dt.is_finite() && reference_dt > 0.0)
         {
-            return Err(("model.reference_dt", format!("must be finite and positive, got {reference_dt}")));
+            return Err((
+                "model.reference_dt",
+                format!("must be finite and positive, got {reference_dt}"),
+            ));
         }
         Ok(())
     }
@@ -138,7 +146,15 @@ mod tests {
     use super::*;
 
     fn layer(model: SpongeModel) -> SpongeLayer {
-        SpongeLayer { side: Side::Right, end: 10.0, width: 2.2, wavelength: 2.2, a: 2.0, b: None, model }
+        SpongeLayer {
+            side: Side::Right,
+            end: 10.0,
+            width: 2.2,
+            wavelength: 2.2,
+            a: 2.0,
+            b: None,
+            model,
+        }
     }
 
     #[test]
@@ -153,10 +169,18 @@ mod tests {
         let mut prev = at_end;
         for n in 1..=220 {
             let v = s.multiplier(0.01 * n as f64, dx);
-            assert!(v >= prev && v <= 1.0, "not monotone at x = {}", 0.01 * n as f64);
+            assert!(
+                v >= prev && v <= 1.0,
+                "not monotone at x = {}",
+                0.01 * n as f64
+            );
             prev = v;
         }
-        assert_eq!(s.depth_into(DVec2::new(7.0, 0.0)), None, "outside the layer");
+        assert_eq!(
+            s.depth_into(DVec2::new(7.0, 0.0)),
+            None,
+            "outside the layer"
+        );
         assert_eq!(s.depth_into(DVec2::new(9.0, 0.0)), Some(1.0));
     }
 
@@ -165,7 +189,14 @@ mod tests {
     #[test]
     fn time_consistent_model_does_not_depend_on_the_step() {
         let dx = 0.01;
-        let make = || Particles::uniform(vec![DVec2::new(9.5, 0.0)], vec![DVec2::new(1.0, 0.5)], 1000.0, 0.1);
+        let make = || {
+            Particles::uniform(
+                vec![DVec2::new(9.5, 0.0)],
+                vec![DVec2::new(1.0, 0.5)],
+                1000.0,
+                0.1,
+            )
+        };
         let tc = layer(SpongeModel::TimeConsistent { reference_dt: 1e-3 });
         let (mut once, mut twice) = (make(), make());
         tc.apply(&mut once, dx, 1e-3);
@@ -177,6 +208,9 @@ mod tests {
         ps.apply(&mut one, dx, 1e-3);
         ps.apply(&mut two, dx, 5e-4);
         ps.apply(&mut two, dx, 5e-4);
-        assert!(two.vel[0].length() < one.vel[0].length(), "per-step damping grows as dt shrinks");
+        assert!(
+            two.vel[0].length() < one.vel[0].length(),
+            "per-step damping grows as dt shrinks"
+        );
     }
 }

@@ -22,7 +22,12 @@ fn water(surface: impl Fn(f64) -> f64) -> (Vec<DVec2>, Vec<f64>) {
 
 fn gauge_at(x: f64, pos: &[DVec2], vol: &[f64]) -> f64 {
     let kernel = CubicSpline::new(1.33 * DX);
-    let grid = CellGrid::build(GridBox::new(DVec2::splat(-0.1), DVec2::new(2.1, 1.0)), kernel.support_radius(), pos).unwrap();
+    let grid = CellGrid::build(
+        GridBox::new(DVec2::splat(-0.1), DVec2::new(2.1, 1.0)),
+        kernel.support_radius(),
+        pos,
+    )
+    .unwrap();
     surface_height(&kernel, x, 0.0, 0.9, DX / 4.0, pos, vol, &grid).unwrap()
 }
 

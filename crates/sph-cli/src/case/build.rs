@@ -6,16 +6,22 @@ use sph_waves::bodies::fluid::kernels::GridBox;
 use sph_waves::bodies::fluid::{Particles, Solver};
 use sph_waves::bodies::scenes::hydrostatic_block;
 use sph_waves::bodies::{Bodies, BodySpec, Dof, Shape, Surface};
+use sph_waves::flume::Flume;
+use sph_waves::paddle::PistonPaddle;
 use std::sync::Arc;
 
-/// What a run needs: the fluid solver and the coupled walls and bodies.
+/// What a run needs: the fluid solver and the flume (walls, bodies, the
+/// paddle, sponges) coupled to it.
 #[derive(Debug)]
 pub struct Built {
     /// The fluid.
     pub solver: Solver,
-    /// Walls and bodies.
-    pub bodies: Bodies,
+    /// Walls, bodies, paddle and sponges.
+    pub flume: Flume,
 }
+
+/// The paddle's body name.
+pub const PADDLE: &str = "paddle";
 
 type Problem = (String, String);
 
@@ -116,7 +122,10 @@ pub fn check(case: &Case) -> Result<(), Problem> {
     check_overlaps(case)?;
     for (k, p) in case.probes.iter().enumerate() {
         match p {
-            Probe::Body { body } if !case.bodies.iter().any(|b| &b.name == body) => {
+            Probe::Body { body }
+                if !case.bodies.iter().any(|b| &b.name == body)
+                    && !(body == PADDLE && case.paddle.is_some()) =>
+            {
                 return Err((
                     format!("probes[{k}].body"),
                     format!("no body named `{body}`"),
@@ -131,7 +140,37 @@ pub fn check(case: &Case) -> Result<(), Problem> {
                 ));
             }
             Probe::Pressure { point, .. } => finite(&format!("probes[{k}].point"), *point)?,
+            Probe::Surface(g) if !(g.x > d.min.x && g.x < d.max.x) => {
+                return Err((
+                    format!("probes[{k}].x"),
+                    format!("{} lies outside the domain", g.x),
+                ));
+            }
             _ => {}
+        }
+    }
+    for (k, s) in case.sponges.iter().enumerate() {
+        s.validate()
+            .map_err(|(f, m)| (format!("sponges[{k}].{f}"), m))?;
+    }
+    if let Some(p) = &case.paddle {
+        if !(p.top > p.bottom) || !p.x.is_finite() {
+            return Err((
+                "paddle.top".into(),
+                format!("must exceed paddle.bottom {}, got {}", p.bottom, p.top),
+            ));
+        }
+        if PistonPaddle::new(p.stroke, p.ramp_periods, case.fluid.gravity.length()).is_none() {
+            return Err((
+                "paddle.stroke".into(),
+                "needs positive height, period and depth (or stroke and period)".into(),
+            ));
+        }
+        if case.bodies.iter().any(|b| b.name == PADDLE) {
+            return Err((
+                "paddle".into(),
+                format!("a body is already named `{PADDLE}`"),
+            ));
         }
     }
     positive("time.end", case.time.end)?;
@@ -202,7 +241,7 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
         }
     }
     fluid.id = (0..fluid.pos.len() as u32).collect();
-    let specs = case
+    let mut specs: Vec<BodySpec> = case
         .bodies
         .iter()
         .map(|b| BodySpec {
@@ -226,9 +265,30 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
             alpha: b.alpha,
         })
         .collect();
+    if let Some(p) = &case.paddle {
+        let motion = PistonPaddle::new(p.stroke, p.ramp_periods, g)
+            .ok_or_else(|| anyhow::anyhow!("paddle: bad stroke"))?;
+        specs.push(BodySpec {
+            dof: Dof::Prescribed(Arc::new(motion)),
+            // Going up the face, the paddle is on the left and the water on the right.
+            surface: Surface::SolidLeft,
+            ..BodySpec::wall(
+                PADDLE,
+                Shape::Polyline {
+                    points: vec![DVec2::new(p.x, p.bottom), DVec2::new(p.x, p.top)],
+                },
+                p.force_law,
+            )
+        });
+    }
     let bodies = Bodies::new(case.boundary, &case.fluid, specs)?;
+    let flume = Flume {
+        bodies,
+        sponges: case.sponges.clone(),
+        dx: case.fluid.dx,
+    };
     let d = case.domain;
     let bbox = GridBox::new(d.min, d.max).with_periodic(d.periodic_x, d.periodic_y);
     let solver = Solver::new(case.fluid.clone(), bbox, fluid)?;
-    Ok(Built { solver, bodies })
+    Ok(Built { solver, flume })
 }

@@ -10,6 +10,8 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use sph_waves::bodies::fluid::FluidSettings;
 use sph_waves::bodies::{BoundarySettings, ForceLaw, Shape, SinusoidalMotion, Surface};
+use sph_waves::paddle::PaddleStroke;
+use sph_waves::sponge::SpongeLayer;
 
 /// A whole simulation: the domain, the water, the solids, what to record.
 /// Geometry is in metres; particles are generated at `fluid.dx`.
@@ -34,6 +36,12 @@ pub struct Case {
     /// Walls and bodies.
     #[serde(default)]
     pub bodies: Vec<BodyCase>,
+    /// A piston wave maker.
+    #[serde(default)]
+    pub paddle: Option<PaddleCase>,
+    /// Sponge layers (paper Eq. 19–21).
+    #[serde(default)]
+    pub sponges: Vec<SpongeLayer>,
     /// What to sample into `probes.csv`.
     #[serde(default)]
     pub probes: Vec<Probe>,
@@ -130,6 +138,31 @@ pub struct BodyCase {
     pub alpha: Option<f64>,
 }
 
+fn default_ramp() -> f64 {
+    2.0
+}
+
+/// A piston paddle: a vertical wall at `x` from `bottom` to `top`, with the
+/// water on its right, moving as `(S/2) sin ωt` after a smooth ramp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaddleCase {
+    /// Rest position of the paddle face, m.
+    pub x: f64,
+    /// Lower end, m.
+    pub bottom: f64,
+    /// Upper end, m.
+    pub top: f64,
+    /// `Target(height, period, depth)` (Biésel) or `Explicit(stroke, period)`.
+    pub stroke: PaddleStroke,
+    /// Ramp length in periods.
+    #[serde(default = "default_ramp")]
+    pub ramp_periods: f64,
+    /// Force law of the paddle.
+    #[serde(default = "default_force_law")]
+    pub force_law: ForceLaw,
+}
+
 /// A quantity sampled into `probes.csv` at every output time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -151,6 +184,19 @@ pub enum Probe {
         #[serde(default)]
         body: Option<String>,
     },
+    /// The free-surface height on the vertical line at `x`, m.
+    Surface(SurfaceGauge),
+}
+
+/// The free-surface gauge at `x`: the surface height, m (see `sph_waves::gauge`).
+/// Recorded as column `name`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceGauge {
+    /// Column name.
+    pub name: String,
+    /// Where, m.
+    pub x: f64,
 }
 
 /// Run length and output.

@@ -1,11 +1,12 @@
 //! `probes.csv`: one row per output time, one column per probed quantity.
 
-use crate::case::Probe;
+use crate::case::{Case, Probe};
 use anyhow::Result;
 use sph_waves::bodies::fluid::Solver;
 use sph_waves::bodies::fluid::kernels::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use sph_waves::bodies::gauge::pressure_at;
 use sph_waves::bodies::{Bodies, rotate};
+use sph_waves::gauge::surface_height;
 use std::io::Write;
 
 /// The column names, after `t`.
@@ -19,6 +20,7 @@ pub fn header(probes: &[Probe]) -> Vec<String> {
                 }
             }
             Probe::Pressure { name, .. } => cols.push(name.clone()),
+            Probe::Surface(g) => cols.push(g.name.clone()),
         }
     }
     cols
@@ -26,7 +28,8 @@ pub fn header(probes: &[Probe]) -> Vec<String> {
 
 /// One row of values at the solver's current time. A dry pressure gauge
 /// reads `nan`.
-pub fn sample(probes: &[Probe], solver: &mut Solver, bodies: &Bodies) -> Result<Vec<f64>> {
+pub fn sample(case: &Case, solver: &mut Solver, bodies: &Bodies) -> Result<Vec<f64>> {
+    let probes = &case.probes;
     let mut row = vec![solver.clock().time];
     let pressure = solver.pressures();
     let settings = solver.settings().clone();
@@ -49,6 +52,35 @@ pub fn sample(probes: &[Probe], solver: &mut Solver, bodies: &Bodies) -> Result<
                     b.step_force.y,
                     b.step_torque,
                 ]);
+            }
+            Probe::Surface(g) => {
+                let grid = solver.current_grid()?.clone();
+                let p = solver.particles();
+                let volumes: Vec<f64> = p.mass.iter().zip(&p.rho).map(|(m, r)| m / r).collect();
+                let (y0, y1, dy) = (case.domain.min.y, case.domain.max.y, 0.25 * settings.dx);
+                let height = match settings.kernel {
+                    KernelKind::CubicSpline => surface_height(
+                        &CubicSpline::new(h),
+                        g.x,
+                        y0,
+                        y1,
+                        dy,
+                        &p.pos,
+                        &volumes,
+                        &grid,
+                    ),
+                    KernelKind::WendlandC2 => surface_height(
+                        &WendlandC2::new(h),
+                        g.x,
+                        y0,
+                        y1,
+                        dy,
+                        &p.pos,
+                        &volumes,
+                        &grid,
+                    ),
+                };
+                row.push(height.unwrap_or(f64::NAN));
             }
             Probe::Pressure { point, body, .. } => {
                 // A gauge on a body moves with it: the point keeps its place in
