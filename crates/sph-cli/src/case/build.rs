@@ -120,12 +120,12 @@ pub fn check(case: &Case) -> Result<(), Problem> {
         }
     }
     check_overlaps(case)?;
+    let has_body = |name: &str| {
+        case.bodies.iter().any(|b| b.name == name) || (name == PADDLE && case.paddle.is_some())
+    };
     for (k, p) in case.probes.iter().enumerate() {
         match p {
-            Probe::Body { body }
-                if !case.bodies.iter().any(|b| &b.name == body)
-                    && !(body == PADDLE && case.paddle.is_some()) =>
-            {
+            Probe::Body { body } if !has_body(body) => {
                 return Err((
                     format!("probes[{k}].body"),
                     format!("no body named `{body}`"),
@@ -133,7 +133,7 @@ pub fn check(case: &Case) -> Result<(), Problem> {
             }
             Probe::Pressure {
                 body: Some(body), ..
-            } if !case.bodies.iter().any(|b| &b.name == body) => {
+            } if !has_body(body) => {
                 return Err((
                     format!("probes[{k}].body"),
                     format!("no body named `{body}`"),
@@ -154,7 +154,7 @@ pub fn check(case: &Case) -> Result<(), Problem> {
             .map_err(|(f, m)| (format!("sponges[{k}].{f}"), m))?;
     }
     if let Some(p) = &case.paddle {
-        if !(p.top > p.bottom) || !p.x.is_finite() {
+        if p.top.partial_cmp(&p.bottom) != Some(std::cmp::Ordering::Greater) || !p.x.is_finite() {
             return Err((
                 "paddle.top".into(),
                 format!("must exceed paddle.bottom {}, got {}", p.bottom, p.top),
