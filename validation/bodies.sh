@@ -24,5 +24,5 @@ out=$(mktemp)
   done
 } > "$out"
 cat "$out"
-validation/write-section bodies "$tier" "validation/bodies.sh $tier" "$out"
+validation/write-section "bodies-$tier" "$tier" "validation/bodies.sh $tier" "$out"
 rm -f "$out"

@@ -38,5 +38,5 @@ out=$(mktemp)
   for c in "${drop_cases[@]}"; do $bin drop $c; done
 } > "$out"
 cat "$out"
-validation/write-section fluid "$tier" "validation/fluid.sh $tier" "$out"
+validation/write-section "fluid-$tier" "$tier" "validation/fluid.sh $tier" "$out"
 rm -f "$out"
