@@ -70,6 +70,9 @@ struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Replace a previous run in the output folder (its snapshots are deleted).
+    #[arg(long)]
+    overwrite: bool,
 }
 
 fn version_line() -> String {
@@ -162,10 +165,29 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
         (None, Some(out)) => out.clone(),
         (None, None) => PathBuf::from("runs").join(&case.name),
     };
+    let resume = args.case.resume.is_some();
+    let old = out.join("snapshots");
+    let old_snapshots = std::fs::read_dir(&old)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .filter(|e| e.path().extension().is_some_and(|x| x == "h5"))
+                .count()
+        })
+        .unwrap_or(0);
+    if !resume && old_snapshots > 0 {
+        if !args.overwrite {
+            anyhow::bail!(
+                "{} already holds a run ({old_snapshots} snapshots). Continue it with --resume {}, write elsewhere with --out, or replace it with --overwrite",
+                out.display(),
+                out.display()
+            );
+        }
+        std::fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?;
+    }
     let opts = run::RunOptions {
         out: out.clone(),
         quiet: args.quiet,
-        resume: args.case.resume.is_some(),
+        resume,
         stop,
     };
     let go = || run::run_case(&case, &opts);

@@ -78,6 +78,31 @@ fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
 }
 
 #[test]
+fn an_existing_run_is_not_overwritten_without_asking() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("again");
+    let o = out.to_str().unwrap();
+    run(&["demo", "--t-end", "0.02", "--out", o, "--quiet"]).unwrap();
+    let err = run(&["demo", "--t-end", "0.02", "--out", o, "--quiet"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("already holds a run") && err.contains("--resume"),
+        "{err}"
+    );
+    run(&[
+        "demo",
+        "--t-end",
+        "0.02",
+        "--out",
+        o,
+        "--quiet",
+        "--overwrite",
+    ])
+    .unwrap();
+}
+
+#[test]
 fn a_blow_up_names_step_time_particle_and_keeps_the_last_snapshot() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("boom");
