@@ -332,6 +332,14 @@ mod tests {
     }
 
     #[test]
+    fn repeated_vertices_are_rejected() {
+        let p = Shape::Polygon {
+            vertices: vec![DVec2::ZERO, DVec2::X, DVec2::X, DVec2::Y],
+        };
+        assert!(p.validate().unwrap_err().contains("coincide"));
+    }
+
+    #[test]
     fn open_polyline_keeps_both_ends() {
         let pts = polyline_points(&[DVec2::ZERO, DVec2::new(0.0, 1.0)], false, 0.3);
         assert_eq!(pts.len(), 5);

@@ -135,6 +135,9 @@ impl DamBreakResult {
     /// `Z` at `T`, interpolated linearly between steps.
     pub fn front_at(&self, t: f64) -> f64 {
         let s = &self.front;
+        if s.len() < 2 {
+            return s.last().map_or(1.0, |p| p.1);
+        }
         let k = s.partition_point(|&(tt, _)| tt < t).clamp(1, s.len() - 1);
         let ((t0, z0), (t1, z1)) = (s[k - 1], s[k]);
         z0 + (z1 - z0) * (t - t0) / (t1 - t0)
