@@ -87,6 +87,14 @@ impl Shape {
                 v.len()
             ));
         }
+        let edges = if closed { v.len() } else { v.len() - 1 };
+        if let Some(k) = (0..edges).find(|&k| v[k] == v[(k + 1) % v.len()]) {
+            return Err(format!(
+                "vertices {k} and {} coincide at {}",
+                (k + 1) % v.len(),
+                v[k]
+            ));
+        }
         match self {
             Shape::Box { min, max } if !(max.x > min.x && max.y > min.y) => {
                 Err(format!("max {max} must exceed min {min} in both x and y"))
