@@ -3,7 +3,7 @@
 use crate::case::{Case, Probe};
 use anyhow::Result;
 use sph_waves::bodies::fluid::Solver;
-use sph_waves::bodies::fluid::kernels::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use sph_waves::bodies::fluid::kernels::{CellGrid, CubicSpline, Kernel, KernelKind, WendlandC2};
 use sph_waves::bodies::gauge::pressure_at;
 use sph_waves::bodies::{Bodies, rotate};
 use sph_waves::gauge::surface_height;
@@ -27,19 +27,42 @@ pub fn header(probes: &[Probe]) -> Vec<String> {
 }
 
 /// One row of values at the solver's current time. A dry pressure gauge
-/// reads `nan`.
+/// or surface gauge reads `nan`.
 pub fn sample(case: &Case, solver: &mut Solver, bodies: &Bodies) -> Result<Vec<f64>> {
-    let probes = &case.probes;
-    let mut row = vec![solver.clock().time];
+    // One up-to-date grid for every gauge of this row.
+    let grid = solver.current_grid()?.clone();
+    let h = solver.settings().h();
+    match solver.settings().kernel {
+        KernelKind::CubicSpline => sample_with(&CubicSpline::new(h), case, solver, bodies, &grid),
+        KernelKind::WendlandC2 => sample_with(&WendlandC2::new(h), case, solver, bodies, &grid),
+    }
+}
+
+fn sample_with<K: Kernel>(
+    kernel: &K,
+    case: &Case,
+    solver: &Solver,
+    bodies: &Bodies,
+    grid: &CellGrid,
+) -> Result<Vec<f64>> {
+    let fluid = solver.particles();
     let pressure = solver.pressures();
-    let settings = solver.settings().clone();
-    let h = settings.h();
-    for p in probes {
+    let volumes: Vec<f64> = fluid
+        .mass
+        .iter()
+        .zip(&fluid.rho)
+        .map(|(m, r)| m / r)
+        .collect();
+    let body = |name: &str| {
+        bodies
+            .body(name)
+            .ok_or_else(|| anyhow::anyhow!("no body `{name}`"))
+    };
+    let mut row = vec![solver.clock().time];
+    for p in &case.probes {
         match p {
-            Probe::Body { body } => {
-                let b = bodies
-                    .body(body)
-                    .ok_or_else(|| anyhow::anyhow!("no body `{body}`"))?;
+            Probe::Body { body: name } => {
+                let b = body(name)?;
                 let s = b.state;
                 row.extend([
                     s.cog.x,
@@ -54,72 +77,33 @@ pub fn sample(case: &Case, solver: &mut Solver, bodies: &Bodies) -> Result<Vec<f
                 ]);
             }
             Probe::Surface(g) => {
-                let grid = solver.current_grid()?.clone();
-                let p = solver.particles();
-                let volumes: Vec<f64> = p.mass.iter().zip(&p.rho).map(|(m, r)| m / r).collect();
-                let (y0, y1, dy) = (case.domain.min.y, case.domain.max.y, 0.25 * settings.dx);
-                let height = match settings.kernel {
-                    KernelKind::CubicSpline => surface_height(
-                        &CubicSpline::new(h),
-                        g.x,
-                        y0,
-                        y1,
-                        dy,
-                        &p.pos,
-                        &volumes,
-                        &grid,
-                    ),
-                    KernelKind::WendlandC2 => surface_height(
-                        &WendlandC2::new(h),
-                        g.x,
-                        y0,
-                        y1,
-                        dy,
-                        &p.pos,
-                        &volumes,
-                        &grid,
-                    ),
-                };
+                let (y0, y1, dy) = (
+                    case.domain.min.y,
+                    case.domain.max.y,
+                    0.25 * solver.settings().dx,
+                );
+                let height = surface_height(kernel, g.x, y0, y1, dy, &fluid.pos, &volumes, grid);
                 row.push(height.unwrap_or(f64::NAN));
             }
-            Probe::Pressure { point, body, .. } => {
+            Probe::Pressure {
+                point, body: on, ..
+            } => {
                 // A gauge on a body moves with it: the point keeps its place in
                 // the body's frame.
-                let point = match body {
+                let point = match on {
                     Some(name) => {
-                        let b = bodies
-                            .body(name)
-                            .ok_or_else(|| anyhow::anyhow!("no body `{name}`"))?;
+                        let b = body(name)?;
                         b.state.cog + rotate(*point - b.cog0, b.state.angle)
                     }
                     None => *point,
                 };
-                let point = &point;
-                let grid = solver.current_grid()?.clone();
-                let pos = &solver.particles().pos;
-                let value = match settings.kernel {
-                    KernelKind::CubicSpline => {
-                        gauge(CubicSpline::new(h), *point, pos, &pressure, &grid)
-                    }
-                    KernelKind::WendlandC2 => {
-                        gauge(WendlandC2::new(h), *point, pos, &pressure, &grid)
-                    }
-                };
-                row.push(value);
+                row.push(
+                    pressure_at(kernel, point, &fluid.pos, &pressure, grid).unwrap_or(f64::NAN),
+                );
             }
         }
     }
     Ok(row)
-}
-
-fn gauge<K: Kernel>(
-    k: K,
-    point: glam::DVec2,
-    pos: &[glam::DVec2],
-    p: &[f64],
-    grid: &sph_waves::bodies::fluid::kernels::CellGrid,
-) -> f64 {
-    pressure_at(&k, point, pos, p, grid).unwrap_or(f64::NAN)
 }
 
 /// Writes a CSV line.
