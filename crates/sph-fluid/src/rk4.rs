@@ -182,7 +182,7 @@ impl Rk4Buffers {
         let m = coupling.ode_len();
         self.ode0.resize(m, 0.0);
         coupling.read_ode(&mut self.ode0);
-        copy_into(&mut self.ode, &self.ode0.clone());
+        self.ode.clone_from(&self.ode0);
         self.ode_rates.clear();
         self.ode_rates.resize(m, 0.0);
         self.sum_ode.resize(m, 0.0);
