@@ -12,6 +12,7 @@
 //! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
 //! | rigid-body motion, Eq. 11–12 | [`RigidBody::accelerations`] |
 //! | pressure on a body (Section 4.2) | [`gauge::pressure_at`] |
+//! | wedge entry momentum theory (von Kármán, Wagner) | [`wedge_entry`] |
 //!
 //! [`Bodies`] implements the fluid's [`sph_fluid::Coupling`], so walls, bodies
 //! and fluid advance together in the same RK4 stages.
@@ -25,6 +26,7 @@ pub mod gauge;
 mod geometry;
 pub mod scenes;
 mod settings;
+pub mod wedge_entry;
 
 pub use bodies::{Bodies, BodySpec, Surface};
 pub use body::{BodyState, Dof, Motion, RigidBody, SinusoidalMotion};

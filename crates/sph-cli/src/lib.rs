@@ -7,6 +7,7 @@ pub mod case;
 pub mod output;
 pub mod overrides;
 pub mod run;
+pub mod validate;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -35,6 +36,23 @@ enum Command {
     Check(CaseArgs),
     /// List the bundled cases.
     List,
+    /// Run the cavity and wedge validation, compare with the references and
+    /// write a Markdown report with SVG plots; fails if a check fails.
+    Validate(ValidateArgs),
+}
+
+#[derive(Debug, Args)]
+struct ValidateArgs {
+    /// Quick (coarse, minutes) or full (the resolutions of docs/validation.md).
+    #[arg(long, value_enum, default_value = "quick")]
+    tier: validate::Tier,
+    /// Report and run folder (default: runs/validation-<tier>). Completed
+    /// runs of the same case there are reused.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 #[derive(Debug, Args)]
@@ -137,7 +155,7 @@ where
     let mut args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
     // `sph-cli CASE …` means `sph-cli run CASE …`.
     let first = args.get(1).and_then(|a| a.to_str()).unwrap_or("");
-    let known = ["run", "check", "list", "help"];
+    let known = ["run", "check", "list", "validate", "help"];
     if args.len() > 1 && !first.starts_with('-') && !known.contains(&first) {
         args.insert(1, "run".into());
     }
@@ -155,6 +173,27 @@ where
         }
         Command::Check(args) => check(&resolve(&args)?),
         Command::Run(args) => run_with(args, stop),
+        Command::Validate(args) => {
+            let out = args.out.unwrap_or_else(|| {
+                PathBuf::from("runs").join(match args.tier {
+                    validate::Tier::Quick => "validation-quick",
+                    validate::Tier::Full => "validation-full",
+                })
+            });
+            in_pool(args.threads, || validate::validate(args.tier, &out, stop))
+        }
+    }
+}
+
+/// Runs `f` on `threads` worker threads, or on rayon's default pool.
+fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<R> + Send) -> Result<R> {
+    match threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("building the thread pool")?
+            .install(f),
+        None => f(),
     }
 }
 
@@ -190,15 +229,7 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
         resume,
         stop,
     };
-    let go = || run::run_case(&case, &opts);
-    let summary = match args.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .context("building the thread pool")?
-            .install(go)?,
-        None => go()?,
-    };
+    let summary = in_pool(args.threads, || run::run_case(&case, &opts))?;
     if summary.exit_state == "interrupted" {
         eprintln!(
             "interrupted at t = {:.4} s; a final snapshot is written. Continue with: sph-cli run --resume {}",

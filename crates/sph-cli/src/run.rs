@@ -1,6 +1,7 @@
 //! Running a case: the time loop, its outputs and its progress bar.
 
 use crate::case::{Case, build};
+use crate::output::lines::LineFiles;
 use crate::output::probes;
 use crate::output::snapshot::{read_restart, snapshot_name, write_snapshot};
 use crate::output::summary::Summary;
@@ -34,7 +35,15 @@ struct Progress {
     flume: Flume,
     entries: Vec<Entry>,
     probe_file: BufWriter<std::fs::File>,
+    line_files: LineFiles,
     next_output: f64,
+    next_probe: f64,
+}
+
+/// The first multiple of `interval` after `t` (a time within 1e-12 s of a
+/// multiple counts as on it).
+fn next_after(interval: f64, t: f64) -> f64 {
+    (((t + 1e-12) / interval).floor() + 1.0) * interval
 }
 
 /// Runs `case` to its end time, writing everything into `opts.out`, or
@@ -87,9 +96,11 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         ));
         if clock.time >= run.next_output - 1e-12 || clock.time >= case.time.end {
             write_output(case, dir, &case_text, &mut run)?;
-            while run.next_output <= clock.time + 1e-12 {
-                run.next_output += case.time.output_interval;
-            }
+            run.next_output = next_after(case.time.output_interval, clock.time);
+            run.next_probe = next_after(case.time.probe_interval(), clock.time);
+        } else if clock.time >= run.next_probe - 1e-12 {
+            write_probes(case, &mut run)?;
+            run.next_probe = next_after(case.time.probe_interval(), clock.time);
         }
     }
     bar.finish_and_clear();
@@ -135,7 +146,9 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
         flume: built.flume,
         entries: Vec::new(),
         probe_file,
+        line_files: LineFiles::create(dir, &case.probes)?,
         next_output: case.time.output_interval,
+        next_probe: case.time.probe_interval(),
     };
     write_output(case, dir, case_text, &mut run)?;
     Ok(run)
@@ -172,23 +185,21 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
             count: n_total,
         });
     }
-    // Keep the header and one probe row per kept snapshot, then append.
-    let probe_path = dir.join("probes.csv");
-    let text = std::fs::read_to_string(&probe_path).unwrap_or_default();
-    let kept: Vec<&str> = text.lines().take(1 + count).collect();
-    std::fs::write(&probe_path, kept.join("\n") + "\n")?;
-    let probe_file = BufWriter::new(std::fs::OpenOptions::new().append(true).open(&probe_path)?);
+    // Keep the probe rows up to the snapshot, then append.
     let t = restart.clock.time;
-    let mut next_output = case.time.output_interval;
-    while next_output <= t + 1e-12 {
-        next_output += case.time.output_interval;
-    }
+    let probe_path = dir.join("probes.csv");
+    probes::keep_rows_up_to(&probe_path, t)?;
+    let probe_file = BufWriter::new(std::fs::OpenOptions::new().append(true).open(&probe_path)?);
+    let next_output = next_after(case.time.output_interval, t);
+    let next_probe = next_after(case.time.probe_interval(), t);
     Ok(Progress {
         solver,
         flume,
         entries,
         probe_file,
+        line_files: LineFiles::resume(dir, &case.probes, t)?,
         next_output,
+        next_probe,
     })
 }
 
@@ -209,11 +220,19 @@ fn write_output(case: &Case, dir: &Path, case_text: &str, run: &mut Progress) ->
         count,
     });
     write_xdmf(dir, &run.entries)?;
-    let row = probes::sample(case, &mut run.solver, &run.flume.bodies)?;
-    probes::write_row(&mut run.probe_file, &row)?;
-    run.probe_file.flush()?;
+    write_probes(case, run)?;
     run.solver.invalidate_neighbours();
     Ok(())
+}
+
+/// A probe row (and the line profiles) at the current time. Between
+/// snapshots this leaves the run's trajectory alone: the grid it may rebuild
+/// is the one the next step would rebuild at the same positions.
+fn write_probes(case: &Case, run: &mut Progress) -> Result<()> {
+    let sample = probes::sample(case, &mut run.solver, &run.flume.bodies)?;
+    probes::write_row(&mut run.probe_file, &sample.row)?;
+    run.probe_file.flush()?;
+    run.line_files.write(&sample.lines)
 }
 
 fn write_summary(dir: &Path, summary: &Summary) -> Result<()> {

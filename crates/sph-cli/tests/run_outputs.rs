@@ -164,3 +164,47 @@ fn a_stop_request_writes_a_final_snapshot_and_can_be_resumed() {
     run(&["run", "--resume", out.to_str().unwrap(), "--quiet"]).unwrap();
     assert_eq!(read_summary(&out)["exit_state"], "completed");
 }
+
+#[test]
+fn line_probes_and_a_finer_probe_interval_are_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tank");
+    // A still tank: hydrostatic water at rest, so the line reads zero
+    // velocity and a pressure that grows with depth.
+    run(&[
+        "tank",
+        "--t-end",
+        "0.02",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "time.output_interval=0.01",
+        "--set",
+        "time.probe_interval=0.005",
+        "--set",
+        r#"probes=[{"Line":{"name":"column","from":[0.1,0.02],"to":[0.1,0.1],"points":5}}]"#,
+    ])
+    .unwrap();
+    let probes = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    // t = 0, 0.005, 0.01, 0.015, 0.02: every probe interval, snapshots or not.
+    assert_eq!(probes.lines().count(), 1 + 5, "{probes}");
+    let lines = std::fs::read_to_string(out.join("lines/column.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(lines.lines().next(), Some("t,s,x,y,u,v,p"));
+    assert_eq!(rows.len(), 5 * 5, "5 points at 5 times");
+    let last = &rows[20..];
+    for w in last.windows(2) {
+        assert!(w[1][1] > w[0][1], "s grows along the line");
+        assert!(w[1][6] < w[0][6], "pressure falls going up");
+    }
+    // The water settles against the walls in its first acoustic periods
+    // (about 5 cm/s here); "at rest" means small next to √(g d) = 1.4 m/s.
+    for r in last {
+        assert!(r[4].abs() < 0.1 && r[5].abs() < 0.1, "water at rest: {r:?}");
+    }
+}

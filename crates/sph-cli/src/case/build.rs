@@ -140,6 +140,22 @@ pub fn check(case: &Case) -> Result<(), Problem> {
                 ));
             }
             Probe::Pressure { point, .. } => finite(&format!("probes[{k}].point"), *point)?,
+            Probe::Line(l) if l.points < 2 => {
+                return Err((
+                    format!("probes[{k}].points"),
+                    format!("a line needs at least 2 points, got {}", l.points),
+                ));
+            }
+            Probe::Line(l) if l.name.is_empty() || l.name.contains(['/', '\\']) => {
+                return Err((
+                    format!("probes[{k}].name"),
+                    format!("`{}` is not usable as a file name", l.name),
+                ));
+            }
+            Probe::Line(l) => {
+                finite(&format!("probes[{k}].from"), l.from)?;
+                finite(&format!("probes[{k}].to"), l.to)?;
+            }
             Probe::Surface(g) if !(g.x > d.min.x && g.x < d.max.x) => {
                 return Err((
                     format!("probes[{k}].x"),
@@ -175,6 +191,9 @@ pub fn check(case: &Case) -> Result<(), Problem> {
     }
     positive("time.end", case.time.end)?;
     positive("time.output_interval", case.time.output_interval)?;
+    if let Some(p) = case.time.probe_interval {
+        positive("time.probe_interval", p)?;
+    }
     Ok(())
 }
 

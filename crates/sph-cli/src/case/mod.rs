@@ -186,6 +186,43 @@ pub enum Probe {
     },
     /// The free-surface height on the vertical line at `x`, m.
     Surface(SurfaceGauge),
+    /// Velocity and pressure along a straight line, written at every output
+    /// time to `lines/<name>.csv` (not to `probes.csv`).
+    Line(LineProbe),
+}
+
+/// A profile along the segment `from` → `to` at `points` evenly spaced
+/// points (ends included): rows `t, s, x, y, u, v, p` in `lines/<name>.csv`,
+/// `s` the distance from `from`. A dry point reads `nan`. The interpolation
+/// is Shepard's, `Σ f W / Σ W`, as for the pressure gauges.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LineProbe {
+    /// File name (without `.csv`).
+    pub name: String,
+    /// First point, m.
+    pub from: DVec2,
+    /// Last point, m.
+    pub to: DVec2,
+    /// Number of points, at least 2.
+    pub points: usize,
+}
+
+impl TimeCase {
+    /// The interval between probe samples: `probe_interval`, capped at the
+    /// snapshot interval.
+    pub fn probe_interval(&self) -> f64 {
+        self.probe_interval
+            .map_or(self.output_interval, |p| p.min(self.output_interval))
+    }
+}
+
+impl LineProbe {
+    /// The sample points, `from` to `to`.
+    pub fn samples(&self) -> impl Iterator<Item = DVec2> + '_ {
+        let n = self.points.max(2);
+        (0..n).map(move |k| self.from.lerp(self.to, k as f64 / (n - 1) as f64))
+    }
 }
 
 /// The free-surface gauge at `x`: the surface height, m (see `sph_waves::gauge`).
@@ -205,6 +242,10 @@ pub struct SurfaceGauge {
 pub struct TimeCase {
     /// Simulated end time, s.
     pub end: f64,
-    /// Interval between snapshots and probe samples, s.
+    /// Interval between snapshots (and probe samples), s.
     pub output_interval: f64,
+    /// Sample the probes more often than the snapshots, every this many
+    /// seconds (a pressure peak lasts a fraction of a millisecond).
+    #[serde(default)]
+    pub probe_interval: Option<f64>,
 }

@@ -1,5 +1,6 @@
-//! What a run writes: snapshots, the XDMF index, probes and the summary.
+//! What a run writes: snapshots, the XDMF index, probes, line profiles and the summary.
 
+pub mod lines;
 pub mod probes;
 pub mod snapshot;
 pub mod summary;

@@ -2,9 +2,10 @@
 
 use crate::case::{Case, Probe};
 use anyhow::Result;
+use glam::DVec2;
 use sph_waves::bodies::fluid::Solver;
 use sph_waves::bodies::fluid::kernels::{CellGrid, CubicSpline, Kernel, KernelKind, WendlandC2};
-use sph_waves::bodies::gauge::pressure_at;
+use sph_waves::bodies::gauge::{pressure_at, velocity_at};
 use sph_waves::bodies::{Bodies, rotate};
 use sph_waves::gauge::surface_height;
 use std::io::Write;
@@ -21,14 +22,23 @@ pub fn header(probes: &[Probe]) -> Vec<String> {
             }
             Probe::Pressure { name, .. } => cols.push(name.clone()),
             Probe::Surface(g) => cols.push(g.name.clone()),
+            Probe::Line(_) => {}
         }
     }
     cols
 }
 
-/// One row of values at the solver's current time. A dry pressure gauge
-/// or surface gauge reads `nan`.
-pub fn sample(case: &Case, solver: &mut Solver, bodies: &Bodies) -> Result<Vec<f64>> {
+/// What the probes read at one output time.
+pub struct Sample {
+    /// The `probes.csv` row.
+    pub row: Vec<f64>,
+    /// For each line probe in order, its rows `t, s, x, y, u, v, p`.
+    pub lines: Vec<Vec<[f64; 7]>>,
+}
+
+/// The probes at the solver's current time. A dry pressure gauge, surface
+/// gauge or line point reads `nan`.
+pub fn sample(case: &Case, solver: &mut Solver, bodies: &Bodies) -> Result<Sample> {
     // One up-to-date grid for every gauge of this row.
     let grid = solver.current_grid()?.clone();
     let h = solver.settings().h();
@@ -44,7 +54,7 @@ fn sample_with<K: Kernel>(
     solver: &Solver,
     bodies: &Bodies,
     grid: &CellGrid,
-) -> Result<Vec<f64>> {
+) -> Result<Sample> {
     let fluid = solver.particles();
     let pressure = solver.pressures();
     let volumes: Vec<f64> = fluid
@@ -58,7 +68,9 @@ fn sample_with<K: Kernel>(
             .body(name)
             .ok_or_else(|| anyhow::anyhow!("no body `{name}`"))
     };
-    let mut row = vec![solver.clock().time];
+    let t = solver.clock().time;
+    let mut row = vec![t];
+    let mut lines = Vec::new();
     for p in &case.probes {
         match p {
             Probe::Body { body: name } => {
@@ -101,14 +113,47 @@ fn sample_with<K: Kernel>(
                     pressure_at(kernel, point, &fluid.pos, &pressure, grid).unwrap_or(f64::NAN),
                 );
             }
+            Probe::Line(line) => {
+                let rows = line
+                    .samples()
+                    .map(|point| {
+                        let v = velocity_at(kernel, point, &fluid.pos, &fluid.vel, grid)
+                            .unwrap_or(DVec2::NAN);
+                        let p = pressure_at(kernel, point, &fluid.pos, &pressure, grid)
+                            .unwrap_or(f64::NAN);
+                        let s = point.distance(line.from);
+                        [t, s, point.x, point.y, v.x, v.y, p]
+                    })
+                    .collect();
+                lines.push(rows);
+            }
         }
     }
-    Ok(row)
+    Ok(Sample { row, lines })
 }
 
 /// Writes a CSV line.
 pub fn write_row(out: &mut impl Write, values: &[f64]) -> Result<()> {
     let line: Vec<String> = values.iter().map(|v| format!("{v:.9e}")).collect();
     writeln!(out, "{}", line.join(","))?;
+    Ok(())
+}
+
+/// Keeps a CSV's header and the rows whose first field (the time) is at most
+/// `t`: what a run resumed at `t` keeps of what the interrupted run wrote.
+pub fn keep_rows_up_to(path: &std::path::Path, t: f64) -> Result<()> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let kept: Vec<&str> = std::iter::once(header)
+        .chain(lines.filter(|row| {
+            row.split(',')
+                .next()
+                .and_then(|v| v.parse::<f64>().ok())
+                // Rows carry 10 significant digits: allow their rounding.
+                .is_some_and(|time| time <= t + 1e-9 * t.abs() + 1e-12)
+        }))
+        .collect();
+    std::fs::write(path, kept.join("\n") + "\n")?;
     Ok(())
 }

@@ -1,9 +1,9 @@
 //! `summary.json`: what the run did and how fast.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The run's totals.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Summary {
     /// Case name.
     pub case: String,

@@ -1,0 +1,206 @@
+//! The lid-driven cavity at Re = 1000 (paper Section 4.1) against Ghia, Ghia
+//! & Shin (1982): u on x = 0.5 and v on y = 0.5.
+
+use super::plot::{Axes, Series, line_plot};
+use super::report::{Check, fmt, max_rms, table};
+use super::{Runner, Section, Tier, column, parse_csv, read_csv};
+use anyhow::{Context, Result};
+use std::path::Path;
+
+const GHIA_U: &str = include_str!("../../data/ghia1982_Re1000_u_vertical_centreline_x0.5.csv");
+const GHIA_V: &str = include_str!("../../data/ghia1982_Re1000_v_horizontal_centreline_y0.5.csv");
+
+/// Ghia's table: (coordinate, velocity), walls excluded (there the wall's
+/// velocity is imposed, not computed).
+fn ghia(text: &str, coord: &str, value: &str) -> Result<Vec<(f64, f64)>> {
+    let (h, rows) = parse_csv(text)?;
+    let x = column(&h, &rows, coord)?;
+    let v = column(&h, &rows, value)?;
+    Ok(x.into_iter()
+        .zip(v)
+        .filter(|(x, _)| *x > 1e-9 && *x < 1.0 - 1e-9)
+        .collect())
+}
+
+/// The last profile in `lines/<name>.csv`: (s, velocity component).
+fn last_profile(path: &Path, component: &str) -> Result<Vec<(f64, f64)>> {
+    let (h, rows) = read_csv(path)?;
+    let t = column(&h, &rows, "t")?;
+    let s = column(&h, &rows, "s")?;
+    let v = column(&h, &rows, component)?;
+    let t_last = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok((0..t.len())
+        .filter(|&k| (t[k] - t_last).abs() < 1e-9)
+        .map(|k| (s[k], v[k]))
+        .collect())
+}
+
+/// Linear interpolation in a sorted profile.
+fn interpolate(profile: &[(f64, f64)], x: f64) -> f64 {
+    let k = profile
+        .partition_point(|p| p.0 < x)
+        .clamp(1, profile.len() - 1);
+    let ((x0, y0), (x1, y1)) = (profile[k - 1], profile[k]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+/// Max and RMS of SPH − Ghia at Ghia's interior points.
+fn errors(sph: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
+    max_rms(reference.iter().map(|&(x, v)| interpolate(sph, x) - v))
+}
+
+struct Resolution {
+    n: usize,
+    u: Vec<(f64, f64)>,
+    v: Vec<(f64, f64)>,
+    wall: f64,
+    steps: u64,
+}
+
+/// Runs the cavity at the tier's resolutions and compares.
+pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
+    let ghia_u = ghia(GHIA_U, "y_table", "u_Re1000")?;
+    let ghia_v = ghia(GHIA_V, "x_table", "v_Re1000")?;
+    let ns: &[usize] = match tier {
+        Tier::Quick => &[50],
+        Tier::Full => &[50, 100],
+    };
+    let mut res = Vec::new();
+    for &n in ns {
+        let case = runner.case("cavity", 1.0 / n as f64, &[])?;
+        let (dir, summary) = runner.run(&format!("cavity-{n}"), &case)?;
+        let lines = dir.join("lines");
+        res.push(Resolution {
+            n,
+            u: last_profile(&lines.join("u_vertical.csv"), "u").context("cavity u profile")?,
+            v: last_profile(&lines.join("v_horizontal.csv"), "v").context("cavity v profile")?,
+            wall: summary.wall_seconds,
+            steps: summary.steps,
+        });
+    }
+    let mut rows = Vec::new();
+    let mut checks = Vec::new();
+    let mut previous: Option<(f64, f64)> = None;
+    for r in &res {
+        let (umax, urms) = errors(&r.u, &ghia_u);
+        let (vmax, vrms) = errors(&r.v, &ghia_v);
+        rows.push(vec![
+            format!("{}²", r.n),
+            fmt(umax),
+            fmt(urms),
+            fmt(vmax),
+            fmt(vrms),
+            r.steps.to_string(),
+            format!("{:.0}", r.wall),
+        ]);
+        if r.n == 50 {
+            checks.push(Check::at_most(
+                "cavity 50²: RMS error of u on x = 0.5",
+                urms,
+                0.1,
+                "10% of the lid speed: the primary vortex's profile is captured (a resting fluid scores 0.36, the lid-sized error), the 50² boundary layers are not",
+            ));
+            checks.push(Check::at_most(
+                "cavity 50²: RMS error of v on y = 0.5",
+                vrms,
+                0.1,
+                "as for u (a resting fluid scores 0.31)",
+            ));
+        }
+        if let Some((pu, pv)) = previous {
+            checks.push(Check::at_most(
+                format!(
+                    "cavity {}²: RMS error of u + v below the coarser run's",
+                    r.n
+                ),
+                urms + vrms,
+                pu + pv,
+                "convergence: refining must bring the profiles closer to Ghia",
+            ));
+        }
+        previous = Some((urms, vrms));
+    }
+    let mut u_series = vec![Series::points("Ghia et al. 1982", ghia_u.clone())];
+    let mut v_series = vec![Series::points("Ghia et al. 1982", ghia_v.clone())];
+    for r in &res {
+        u_series.push(Series::line(format!("wavesph {}²", r.n), r.u.clone()));
+        v_series.push(Series::line(format!("wavesph {}²", r.n), r.v.clone()));
+    }
+    // u against y, drawn as (u, y) the way Ghia plots it.
+    let flip = |s: Series| Series {
+        points: s.points.iter().map(|&(y, u)| (u, y)).collect(),
+        ..s
+    };
+    line_plot(
+        &runner.out.join("cavity_u.svg"),
+        &Axes {
+            title: "Cavity Re = 1000: u on x = 0.5",
+            x: "u / U",
+            y: "y / L",
+        },
+        &u_series.into_iter().map(flip).collect::<Vec<_>>(),
+    )?;
+    line_plot(
+        &runner.out.join("cavity_v.svg"),
+        &Axes {
+            title: "Cavity Re = 1000: v on y = 0.5",
+            x: "x / L",
+            y: "v / U",
+        },
+        &v_series,
+    )?;
+    let mut md = String::from(
+        "### Lid-driven cavity, Re = 1000 (paper Section 4.1)\n\n\
+         `cases/cavity.ron` at t = 60 (L = 1, U = 1, ν = 0.001, c0 = 10, h = 1.33 dx, RK4), \
+         the last centreline profiles (`lines/*.csv`, Shepard-interpolated) against Ghia et al. (1982) \
+         at their interior points. Errors in units of the lid speed.\n\n",
+    );
+    md += &table(
+        &[
+            "particles",
+            "max err u",
+            "RMS err u",
+            "max err v",
+            "RMS err v",
+            "steps",
+            "wall s",
+        ],
+        &rows,
+    );
+    md += "\n![u on x = 0.5](cavity_u.svg) ![v on y = 0.5](cavity_v.svg)\n\n";
+    md += &super::report::checks_table(&checks);
+    Ok(Section {
+        markdown: md,
+        checks,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ghia_tables_load_without_the_walls() {
+        let u = ghia(GHIA_U, "y_table", "u_Re1000").unwrap();
+        let v = ghia(GHIA_V, "x_table", "v_Re1000").unwrap();
+        assert!(u.len() >= 15 && v.len() >= 15);
+        assert!(u.iter().all(|p| p.0 > 0.0 && p.0 < 1.0));
+        // Ghia's minimum u at Re 1000 is −0.38289 near y = 0.17.
+        let umin = u.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        assert!((umin + 0.38289).abs() < 1e-5, "{umin}");
+    }
+
+    #[test]
+    fn interpolation_and_errors_of_an_exact_profile_vanish() {
+        let u = ghia(GHIA_U, "y_table", "u_Re1000").unwrap();
+        let mut dense = vec![(0.0, 0.0)];
+        dense.extend(u.iter().copied());
+        dense.push((1.0, 1.0));
+        let (max, rms) = errors(&dense, &u);
+        assert!(max < 1e-12 && rms < 1e-12);
+        // A resting fluid scores the reference's own RMS.
+        let rest = vec![(0.0, 0.0), (1.0, 0.0)];
+        let (_, rms0) = errors(&rest, &u);
+        assert!(rms0 > 0.3, "{rms0}");
+    }
+}

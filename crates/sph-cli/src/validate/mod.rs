@@ -1,0 +1,186 @@
+//! `sph-cli validate`: runs the paper's cavity and wedge cases, compares them
+//! with independent references and writes a Markdown report with SVG plots.
+//!
+//! Two tiers: `quick` (coarse, under 20 minutes on 2 cores) and `full` (the
+//! resolutions `docs/validation.md` reports). Every comparison that has a
+//! defensible tolerance is a [`report::Check`]; the command fails when one
+//! does not hold. A run whose folder already holds a completed run of the
+//! identical case is reused, so a report can be rebuilt without rerunning.
+
+pub mod cavity;
+pub mod plot;
+pub mod report;
+pub mod wedge;
+
+use crate::case::{self, Case};
+use crate::output::summary::Summary;
+use crate::run::{RunOptions, run_case};
+use anyhow::{Context, Result};
+use report::Check;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// How much to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Tier {
+    /// Coarse resolutions, minutes.
+    Quick,
+    /// The resolutions of docs/validation.md, hours.
+    Full,
+}
+
+/// One suite's part of the report.
+pub struct Section {
+    /// Markdown, plots referenced by file name.
+    pub markdown: String,
+    /// Its asserted checks.
+    pub checks: Vec<Check>,
+}
+
+/// Where runs go and how they are run.
+pub struct Runner {
+    /// The report's folder; each run gets a subfolder.
+    pub out: PathBuf,
+    /// Ctrl-C.
+    pub stop: Arc<AtomicBool>,
+}
+
+impl Runner {
+    /// A bundled case with `dx`, and `--set`-style overrides.
+    pub fn case(&self, name: &str, dx: f64, sets: &[&str]) -> Result<Case> {
+        let path = case::find_case(name, &crate::cases_dir()).map_err(anyhow::Error::msg)?;
+        let (mut c, _) = case::load_case_file(&path)?;
+        c.fluid.dx = dx;
+        for s in sets {
+            c = crate::overrides::apply_set(&c, s)?;
+        }
+        case::build::check(&c)
+            .map_err(|(field, msg)| anyhow::anyhow!("{name}: field `{field}`: {msg}"))?;
+        Ok(c)
+    }
+
+    /// Runs `case` into `out/<label>`, or reuses a completed run of the same
+    /// case there. Returns the run's folder and summary.
+    pub fn run(&self, label: &str, case: &Case) -> Result<(PathBuf, Summary)> {
+        let dir = self.out.join(label);
+        if let Some(summary) = reusable(&dir, case) {
+            println!("{label}: reusing the completed run in {}", dir.display());
+            return Ok((dir, summary));
+        }
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
+        }
+        println!("{label}: running {} at dx = {} m", case.name, case.fluid.dx);
+        let opts = RunOptions {
+            out: dir.clone(),
+            quiet: false,
+            resume: false,
+            stop: self.stop.clone(),
+        };
+        let summary = run_case(case, &opts).with_context(|| format!("validation run {label}"))?;
+        anyhow::ensure!(
+            summary.exit_state == "completed",
+            "validation run {label} was {}",
+            summary.exit_state
+        );
+        Ok((dir, summary))
+    }
+}
+
+/// The summary of a completed run in `dir` of a case equal to `case` (as
+/// parsed, so fields added since with their defaults still match).
+fn reusable(dir: &Path, case: &Case) -> Option<Summary> {
+    let (old, _) = case::load_case_file(&dir.join("case.ron")).ok()?;
+    let summary: Summary =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
+    (old == *case && summary.exit_state == "completed").then_some(summary)
+}
+
+/// Reads a CSV of numbers with a header: (column names, rows).
+pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    parse_csv(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+/// Parses CSV text with a header; empty and text fields read as NaN (the
+/// reference tables carry a notes column).
+pub fn parse_csv(text: &str) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let header: Vec<String> = lines
+        .next()
+        .context("empty file")?
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.trim().parse::<f64>().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    Ok((header, rows))
+}
+
+/// The column called `name`.
+pub fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Result<Vec<f64>> {
+    let k = header
+        .iter()
+        .position(|h| h == name)
+        .with_context(|| format!("no column `{name}`"))?;
+    Ok(rows
+        .iter()
+        .map(|r| r.get(k).copied().unwrap_or(f64::NAN))
+        .collect())
+}
+
+/// Runs the tier, writes `out/report.md`, and fails if a check fails.
+pub fn validate(tier: Tier, out: &Path, stop: Arc<AtomicBool>) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let runner = Runner {
+        out: out.to_path_buf(),
+        stop,
+    };
+    let sections = [cavity::suite(&runner, tier)?, wedge::suite(&runner, tier)?];
+    let machine = machine();
+    let tier_name = match tier {
+        Tier::Quick => "quick",
+        Tier::Full => "full",
+    };
+    let mut md = format!(
+        "Command: `sph-cli validate --tier {tier_name}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    let mut failed = Vec::new();
+    for s in &sections {
+        md += &s.markdown;
+        md += "\n";
+        failed.extend(
+            s.checks
+                .iter()
+                .filter(|c| !c.passed())
+                .map(|c| c.what.clone()),
+        );
+    }
+    let path = out.join("report.md");
+    std::fs::write(&path, md)?;
+    println!("report: {}", path.display());
+    anyhow::ensure!(failed.is_empty(), "failed checks: {}", failed.join("; "));
+    Ok(())
+}
+
+/// CPU model and core count, for the report.
+fn machine() -> String {
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!("{model}, {} threads", rayon::current_num_threads())
+}
