@@ -7,7 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tier="${1:-quick}"
 out="runs/validation-$tier"
-cargo run --release -q -p sph-cli -- validate --tier "$tier" --out "$out"
+status=0
+cargo run --release -q -p sph-cli -- validate --tier "$tier" --out "$out" || status=$?
+test -f "$out/report.md" || exit "$status"
 mkdir -p "docs/validation/$tier"
 cp "$out"/*.svg "docs/validation/$tier/"
 body="$(mktemp)"
@@ -15,3 +17,5 @@ body="$(mktemp)"
 tail -n +3 "$out/report.md" | sed -E "s#\]\(([a-z0-9_]+\.svg)\)#](validation/$tier/\1)#g" > "$body"
 validation/write-section "cases-$tier" "$tier" "validation/cases.sh $tier" "$body"
 rm -f "$body"
+# A failed check still writes its report, then fails the suite.
+exit "$status"
