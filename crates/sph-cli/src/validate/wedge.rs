@@ -59,6 +59,16 @@ fn at(t: &[f64], y: &[f64], x: f64) -> f64 {
     y[k - 1] + (y[k] - y[k - 1]) * (x - t[k - 1]) / (t[k] - t[k - 1])
 }
 
+/// A theory quantity at `t`, interpolated; NaN past the chine-wetting time.
+fn along(path: &[EntryState], f: impl Fn(&EntryState) -> f64, t: f64) -> f64 {
+    let ts: Vec<f64> = path.iter().map(|s| s.t).collect();
+    if t > ts.last().copied().unwrap_or(0.0) + 1e-12 {
+        return f64::NAN;
+    }
+    let ys: Vec<f64> = path.iter().map(f).collect();
+    at(&ts, &ys, t)
+}
+
 fn series_of(path: &[EntryState], f: impl Fn(&EntryState) -> f64) -> Vec<(f64, f64)> {
     path.iter().step_by(20).map(|s| (s.t * 1e3, f(s))).collect()
 }
@@ -101,21 +111,12 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     // The comparison table: at the Wagner chine-wetting time and at the
     // von Kármán one, V and depth; P1's peak.
     let times = [0.5 * t_wg, t_wg, t_vk];
-    let theory_v = |path: &[EntryState], t: f64| {
-        let ts: Vec<f64> = path.iter().map(|s| s.t).collect();
-        let vs: Vec<f64> = path.iter().map(|s| s.velocity).collect();
-        if t <= *ts.last().unwrap_or(&0.0) {
-            at(&ts, &vs, t)
-        } else {
-            f64::NAN
-        }
-    };
     let mut rows = Vec::new();
     for &t in &times {
         let mut row = vec![
             format!("V at t = {:.1} ms (m/s)", t * 1e3),
-            fmt(theory_v(&vk, t)),
-            fmt(theory_v(&wg, t)),
+            fmt(along(&vk, |s| s.velocity, t)),
+            fmt(along(&wg, |s| s.velocity, t)),
         ];
         for r in &runs {
             row.push(fmt(at(&r.t, &r.velocity, t)));
@@ -154,12 +155,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     // width is the smallest a wedge can have (no pile-up), Wagner's the
     // largest of the classical models, so the penetration at the Wagner
     // chine-wetting time lies between theirs unless the force law is wrong.
-    let depth_theory = |path: &[EntryState], t: f64| {
-        let ts: Vec<f64> = path.iter().map(|s| s.t).collect();
-        let zs: Vec<f64> = path.iter().map(|s| s.depth).collect();
-        at(&ts, &zs, t)
-    };
-    let (z_wg, z_vk) = (depth_theory(&wg, t_wg), depth_theory(&vk, t_wg));
+    let (z_wg, z_vk) = (along(&wg, |s| s.depth, t_wg), along(&vk, |s| s.depth, t_wg));
     let mut checks = Vec::new();
     for r in &runs {
         let z = at(&r.t, &r.depth, t_wg);
