@@ -40,6 +40,12 @@ pub struct BodySpec {
     /// pressure falls, so a hull near the surface wants `α ≈ g T` (draft
     /// `T`) where a tank floor wants `g D` (depth `D`).
     pub alpha: Option<f64>,
+    /// Rows of boundary particles, one fluid spacing apart, going into the
+    /// solid from the first (1: the paper's single line). More rows fill
+    /// the fluid's kernel support on the solid side, so the viscous sum sees
+    /// a whole wall: a no-slip wall where the wall drives the flow, such as
+    /// the cavity's lid (docs/bodies.md, "Viscous walls").
+    pub layers: usize,
 }
 
 /// Where boundary particles are laid relative to a closed outline.
@@ -79,8 +85,53 @@ impl BodySpec {
             omega: 0.0,
             surface: Surface::OnOutline,
             alpha: None,
+            layers: 1,
         }
     }
+}
+
+/// The boundary particles of `spec`: its first row placed as its
+/// [`Surface`] says, and `spec.layers − 1` more rows, each one fluid spacing
+/// further into the solid.
+fn layer_points(spec: &BodySpec, closed: bool, dx: f64, ds: f64) -> Result<Vec<DVec2>, BodyError> {
+    let bad = |reason: String| BodyError::InvalidShape {
+        body: spec.name.clone(),
+        reason,
+    };
+    if spec.layers == 0 {
+        return Err(bad("layers must be at least 1".into()));
+    }
+    let half = 0.5 * dx;
+    let mut points = Vec::new();
+    for row in 0..spec.layers {
+        let depth = half + row as f64 * dx;
+        let row_points = match (spec.surface, closed) {
+            (Surface::OnOutline, _) if spec.layers > 1 => {
+                return Err(bad(
+                    "layers > 1 needs a surface that says which side the solid is on \
+                     (SolidInside, SolidOutside, SolidLeft or SolidRight)"
+                        .into(),
+                ));
+            }
+            (Surface::OnOutline, _) => spec.shape.boundary_points(ds),
+            (Surface::SolidInside, true) => spec.shape.inset_points(depth, ds),
+            (Surface::SolidOutside, true) => spec.shape.inset_points(-depth, ds),
+            (Surface::SolidLeft, false) => spec.shape.shifted_points(depth, ds),
+            (Surface::SolidRight, false) => spec.shape.shifted_points(-depth, ds),
+            (surface, _) => {
+                return Err(bad(format!(
+                    "surface {surface:?} needs {} outline",
+                    if closed {
+                        "an open (Polyline)"
+                    } else {
+                        "a closed (Box, Polygon, Wedge)"
+                    }
+                )));
+            }
+        };
+        points.extend(row_points);
+    }
+    Ok(points)
 }
 
 /// Per-solid-particle result of one evaluation: its force from the fluid and
@@ -162,27 +213,7 @@ impl Bodies {
                 });
             }
             let closed = spec.shape.area_centroid().is_some();
-            let half = 0.5 * fluid.dx;
-            let points = match (spec.surface, closed) {
-                (Surface::OnOutline, _) => spec.shape.boundary_points(ds),
-                (Surface::SolidInside, true) => spec.shape.inset_points(half, ds),
-                (Surface::SolidOutside, true) => spec.shape.inset_points(-half, ds),
-                (Surface::SolidLeft, false) => spec.shape.shifted_points(half, ds),
-                (Surface::SolidRight, false) => spec.shape.shifted_points(-half, ds),
-                (surface, _) => {
-                    return Err(BodyError::InvalidShape {
-                        body: spec.name,
-                        reason: format!(
-                            "surface {surface:?} needs {} outline",
-                            if closed {
-                                "an open (Polyline)"
-                            } else {
-                                "a closed (Box, Polygon, Wedge)"
-                            }
-                        ),
-                    });
-                }
-            };
+            let points = layer_points(&spec, closed, fluid.dx, ds)?;
             let cog = spec
                 .cog
                 .unwrap_or_else(|| match spec.shape.area_centroid() {
@@ -373,6 +404,35 @@ impl Bodies {
         out
     }
 
+    /// Each solid particle's share of its fluid neighbours' concentration
+    /// gradient, `(m_b/ρ0) ∇_i W_ib` (Lind et al. 2012, Eq. 7, with the wall
+    /// counted as the fluid it displaces).
+    fn solid_concentration<K: Kernel>(
+        &self,
+        kernel: K,
+        stage: &Stage<'_>,
+    ) -> Vec<Vec<(u32, DVec2)>> {
+        let fluid = stage.particles;
+        let support = kernel.support_radius();
+        let rho0 = stage.settings.rho0;
+        let sp = &self.particles;
+        (0..sp.len())
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|b| {
+                let volume = sp.mass[b] / rho0;
+                let mut part = Vec::new();
+                stage
+                    .grid
+                    .for_each_within(&fluid.pos, sp.pos[b], support, |i, r_bi, r| {
+                        // ∇_i W_ib with r_ib = −r_bi.
+                        part.push((i as u32, kernel.gradient(-r_bi, r) * volume));
+                    });
+                part
+            })
+            .collect()
+    }
+
     /// Eq. 13's per-particle sums for the solid particles in `range`.
     fn interact_range<K: Kernel, V: ViscousTerm, L: BoundaryForce>(
         &self,
@@ -517,6 +577,20 @@ impl Coupling for Bodies {
         self.last_accel.clear();
         self.last_accel.extend_from_slice(&rates.dvel);
         Ok(())
+    }
+
+    fn add_concentration_gradient(&self, stage: &Stage<'_>, grad_c: &mut [DVec2]) {
+        let h = stage.settings.h();
+        let parts = match stage.settings.kernel {
+            KernelKind::CubicSpline => self.solid_concentration(CubicSpline::new(h), stage),
+            KernelKind::WendlandC2 => self.solid_concentration(WendlandC2::new(h), stage),
+        };
+        // Scattered in a fixed order, so the result does not depend on the threads.
+        for part in &parts {
+            for &(i, g) in part {
+                grad_c[i as usize] += g;
+            }
+        }
     }
 
     fn fluid_reordered(&mut self, perm: &Permutation) {

@@ -1,6 +1,7 @@
 //! How the upper crates take part in a step without the fluid naming them.
 
 use crate::{FluidRates, FluidSettings, HookError, Particles};
+use glam::DVec2;
 use sph_kernels::{CellGrid, GridBox, Permutation};
 
 /// The fluid at one stage of a step, as a coupling sees it.
@@ -75,6 +76,13 @@ pub trait Coupling: Send {
     ) -> Result<(), HookError> {
         Ok(())
     }
+
+    /// Adds the solids' share of the particle concentration gradient
+    /// `∇C_i = Σ_j V_j ∇_i W_ij` used by particle shifting: without it the
+    /// fluid next to a wall sees a concentration that falls towards the wall
+    /// and is shifted into it. `grad_c` holds the fluid's own sum, one entry
+    /// per fluid particle.
+    fn add_concentration_gradient(&self, _stage: &Stage<'_>, _grad_c: &mut [DVec2]) {}
 
     /// The fluid particles were reordered by `perm` (new `k` ← old `perm[k]`);
     /// a coupling that keeps per-fluid-particle data reorders it too.

@@ -7,59 +7,52 @@ use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
 
-/// The shifting displacement of Lind et al. (2012), their Eq. 8:
-/// `δr_i = −D ∇C_i`, `∇C_i = Σ_j (m_j/ρ_j) ∇_i W_ij`, with
-/// `D = A h U_max dt`.
-///
-/// Particles drift down the gradient of the particle concentration `C`,
-/// which undoes the clustering and stretching a shear flow imposes on the
-/// particle arrangement. Lind et al. scale `D` with the particle's own
-/// speed; that vanishes at stagnation points, which is exactly where a
-/// strain flow stretches the arrangement most, so `D` uses the largest speed
-/// in the flow, as Xu et al. (2009) do. Writes one displacement per particle
-/// into `out`.
-#[allow(clippy::too_many_arguments)]
-pub fn shifting_displacements(
+/// The fluid's particle concentration gradient, Lind et al. (2012) Eq. 7:
+/// `∇C_i = Σ_j (m_j/ρ_j) ∇_i W_ij`, one entry per particle into `out`.
+/// Walls add their own share through
+/// [`Coupling::add_concentration_gradient`](crate::Coupling::add_concentration_gradient).
+pub fn concentration_gradient(
     kind: KernelKind,
     h: f64,
-    a: f64,
-    dt: f64,
     particles: &Particles,
     list: &NeighbourList,
     bbox: &GridBox,
     out: &mut Vec<DVec2>,
 ) {
     match kind {
-        KernelKind::CubicSpline => {
-            shift_with(CubicSpline::new(h), a, dt, particles, list, bbox, out)
-        }
-        KernelKind::WendlandC2 => shift_with(WendlandC2::new(h), a, dt, particles, list, bbox, out),
+        KernelKind::CubicSpline => gradient_with(CubicSpline::new(h), particles, list, bbox, out),
+        KernelKind::WendlandC2 => gradient_with(WendlandC2::new(h), particles, list, bbox, out),
     }
 }
 
-fn shift_with<K: Kernel>(
+/// The shifting diffusivity of Lind et al. (2012), their Eq. 8,
+/// `D = A h U_max dt`: the displacement is `δr_i = −D ∇C_i`.
+///
+/// Particles drift down the gradient of the particle concentration `C`,
+/// which undoes the clustering and stretching a shear flow imposes on the
+/// particle arrangement. Lind et al. scale `D` with the particle's own
+/// speed; that vanishes at stagnation points, which is exactly where a
+/// strain flow stretches the arrangement most, so `D` uses the largest speed
+/// in the flow, as Xu et al. (2009) do.
+pub fn shifting_diffusivity(a: f64, h: f64, dt: f64, particles: &Particles) -> f64 {
+    let u_max = particles
+        .vel
+        .par_iter()
+        .map(|u| u.length_squared())
+        .reduce(|| 0.0, f64::max)
+        .sqrt();
+    a * h * u_max * dt
+}
+
+fn gradient_with<K: Kernel>(
     kernel: K,
-    a: f64,
-    dt: f64,
     particles: &Particles,
     list: &NeighbourList,
     bbox: &GridBox,
     out: &mut Vec<DVec2>,
 ) {
-    let (pos, vel, rho, mass) = (
-        &particles.pos,
-        &particles.vel,
-        &particles.rho,
-        &particles.mass,
-    );
+    let (pos, rho, mass) = (&particles.pos, &particles.rho, &particles.mass);
     let support2 = kernel.support_radius().powi(2);
-    let h = kernel.h();
-    let u_max = vel
-        .par_iter()
-        .map(|u| u.length_squared())
-        .reduce(|| 0.0, f64::max)
-        .sqrt();
-    let d = a * h * u_max * dt;
     out.clear();
     out.par_extend(
         (0..particles.len())
@@ -75,7 +68,7 @@ fn shift_with<K: Kernel>(
                         grad_c += kernel.gradient(r_ij, r2.sqrt()) * (mass[j] / rho[j]);
                     }
                 }
-                -d * grad_c
+                grad_c
             }),
     );
 }

@@ -5,7 +5,7 @@ use crate::neighbours::NeighbourCache;
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 use crate::rk4::Rk4Buffers;
 use crate::shepard::shepard_densities;
-use crate::shifting::shifting_displacements;
+use crate::shifting::{concentration_gradient, shifting_diffusivity};
 use crate::timestep::TimeStep;
 use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
 use glam::DVec2;
@@ -90,7 +90,7 @@ impl Solver {
             self.apply_shepard_filter()?;
         }
         if let Shifting::Lind { a } = self.settings.shifting {
-            self.apply_shifting(a, ts.dt)?;
+            self.apply_shifting(a, ts.dt, coupling)?;
         }
         let (t, dt) = (self.clock.time, ts.dt);
         coupling
@@ -170,28 +170,43 @@ impl Solver {
         Ok(())
     }
 
-    fn apply_shifting(&mut self, a: f64, dt: f64) -> Result<(), FluidError> {
+    fn apply_shifting(
+        &mut self,
+        a: f64,
+        dt: f64,
+        coupling: &mut dyn Coupling,
+    ) -> Result<(), FluidError> {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
-        let mut shift = std::mem::take(&mut self.shift_scratch);
-        shifting_displacements(
+        let h = self.settings.h();
+        let mut grad_c = std::mem::take(&mut self.shift_scratch);
+        concentration_gradient(
             self.settings.kernel,
-            self.settings.h(),
-            a,
-            dt,
+            h,
             &self.particles,
             self.neighbours.list(),
             self.neighbours.bbox(),
-            &mut shift,
+            &mut grad_c,
         );
+        let view = Stage {
+            time: self.clock.time,
+            index: 0,
+            particles: &self.particles,
+            pressure: &self.pressure.p,
+            grid: self.neighbours.grid(),
+            bbox: self.neighbours.bbox(),
+            settings: &self.settings,
+        };
+        coupling.add_concentration_gradient(&view, &mut grad_c);
+        let d = shifting_diffusivity(a, h, dt, &self.particles);
         let bbox = *self.neighbours.bbox();
         self.particles
             .pos
             .par_iter_mut()
-            .zip(shift.par_iter())
-            .for_each(|(p, d)| *p = bbox.wrap(*p + *d));
-        self.shift_scratch = shift;
+            .zip(grad_c.par_iter())
+            .for_each(|(p, g)| *p = bbox.wrap(*p - d * *g));
+        self.shift_scratch = grad_c;
         Ok(())
     }
 

@@ -51,6 +51,10 @@ impl Coupling for Flume {
         Ok(())
     }
 
+    fn add_concentration_gradient(&self, stage: &Stage<'_>, grad_c: &mut [glam::DVec2]) {
+        self.bodies.add_concentration_gradient(stage, grad_c);
+    }
+
     fn fluid_reordered(&mut self, perm: &Permutation) {
         self.bodies.fluid_reordered(perm);
     }

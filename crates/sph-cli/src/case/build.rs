@@ -105,6 +105,17 @@ pub fn check(case: &Case) -> Result<(), Problem> {
         if let Some(alpha) = b.alpha {
             positive(&at("alpha"), alpha)?;
         }
+        if b.layers == 0 {
+            return Err((at("layers"), "must be at least 1".into()));
+        }
+        if b.layers > 1 && b.surface == Surface::OnOutline {
+            return Err((
+                at("layers"),
+                "more than one row needs `surface` to say where the solid is \
+                 (SolidInside, SolidOutside, SolidLeft or SolidRight)"
+                    .into(),
+            ));
+        }
         let (outline, _) = b.shape.outline();
         if outline
             .iter()
@@ -282,6 +293,7 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
             omega: b.omega,
             surface: b.surface,
             alpha: b.alpha,
+            layers: b.layers,
         })
         .collect();
     if let Some(p) = &case.paddle {

@@ -136,6 +136,15 @@ pub struct BodyCase {
     /// This body's `α` of Eq. 14, m²/s² (default: `boundary.alpha`).
     #[serde(default)]
     pub alpha: Option<f64>,
+    /// Rows of boundary particles, one `dx` apart into the solid (default 1,
+    /// the paper's single line). 3 rows fill the kernel support on the solid
+    /// side, which a no-slip wall that drives the flow needs (the cavity).
+    #[serde(default = "one_layer")]
+    pub layers: usize,
+}
+
+fn one_layer() -> usize {
+    1
 }
 
 fn default_ramp() -> f64 {
