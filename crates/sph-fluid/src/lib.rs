@@ -18,6 +18,7 @@
 pub mod analytic;
 pub mod artificial_pressure;
 pub mod continuity;
+pub mod density_diffusion;
 mod eos;
 mod error;
 mod hooks;

@@ -2,9 +2,10 @@
 
 use crate::artificial_pressure::{artificial_pressure_coefficient, artificial_pressure_factor};
 use crate::continuity::continuity_pair;
+use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_difference};
 use crate::momentum::pressure_pair;
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
-use crate::{FluidSettings, Particles, Tait, Viscosity};
+use crate::{DensityFilter, FluidSettings, Particles, Tait, Viscosity};
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
@@ -67,6 +68,13 @@ struct PairConstants {
     artificial: bool,
     n: i32,
     inv_w_dx: f64,
+    /// `δ h c0` of the δ-SPH term; 0 when it is off.
+    delta_h_c0: f64,
+    rho0: f64,
+    tait_b: f64,
+    inv_gamma: f64,
+    /// `η² = 0.01 h²`, keeping the δ-SPH term finite for close pairs.
+    eta2: f64,
 }
 
 /// Evaluates Eq. 3 and Eq. 4 (with gravity) for every particle into `rates`.
@@ -121,6 +129,14 @@ fn with_viscosity<K: Kernel>(
         artificial: settings.artificial_pressure.enabled,
         n: settings.artificial_pressure.n,
         inv_w_dx: 1.0 / kernel.value(settings.dx),
+        delta_h_c0: match settings.density_filter {
+            DensityFilter::DeltaSph { delta } => delta * h * settings.c0,
+            _ => 0.0,
+        },
+        rho0: settings.rho0,
+        tait_b: settings.tait_b(),
+        inv_gamma: 1.0 / settings.gamma,
+        eta2: 0.01 * h * h,
     };
     match settings.viscosity {
         Viscosity::LoShao { eta_over_h } => {
@@ -181,6 +197,23 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
                 let u_ij = ui - vel[j];
                 let m_j = mass[j];
                 drho_i += continuity_pair(m_j, u_ij, grad_w);
+                if c.delta_h_c0 > 0.0 {
+                    let rho_h = hydrostatic_density_difference(
+                        c.rho0,
+                        c.tait_b,
+                        c.inv_gamma,
+                        -c.gravity.dot(r_ij),
+                    );
+                    let psi_ji = rho[j] - rho_i - rho_h;
+                    drho_i += density_diffusion_pair(
+                        c.delta_h_c0,
+                        psi_ji,
+                        r_ij,
+                        r2 + c.eta2,
+                        grad_w,
+                        m_j / rho[j],
+                    );
+                }
                 let artificial = if c.artificial {
                     (r_i + pressure.r_art[j]) * artificial_pressure_factor(w, c.inv_w_dx, c.n)
                 } else {

@@ -145,6 +145,14 @@ impl FluidSettings {
         if let DensityFilter::Shepard { every: 0 } = self.density_filter {
             return Err(("density_filter.every", "must be at least 1".into()));
         }
+        if let DensityFilter::DeltaSph { delta } = self.density_filter
+            && !(delta.is_finite() && delta >= 0.0)
+        {
+            return Err((
+                "density_filter.delta",
+                format!("must be finite and non-negative, got {delta}"),
+            ));
+        }
         self.time_step.validate()
     }
 }
@@ -237,8 +245,8 @@ impl ArtificialPressure {
     }
 }
 
-/// Density re-initialisation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// How the density noise of weak compressibility is kept down.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum DensityFilter {
     /// No filter.
@@ -247,6 +255,13 @@ pub enum DensityFilter {
     Shepard {
         /// Steps between filters.
         every: u32,
+    },
+    /// δ-SPH density diffusion in the continuity equation (not the paper's):
+    /// Molteni & Colagrossi (2009) with the hydrostatic correction of
+    /// Fourtakas et al. (2019); see `density_diffusion.rs`.
+    DeltaSph {
+        /// The dimensionless coefficient `δ` (0.1 is the usual value).
+        delta: f64,
     },
 }
 
