@@ -8,6 +8,7 @@ pub mod output;
 pub mod overrides;
 pub mod run;
 pub mod validate;
+pub mod wave_analysis;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -39,6 +40,27 @@ enum Command {
     /// Run the cavity and wedge validation, compare with the references and
     /// write a Markdown report with SVG plots; fails if a check fails.
     Validate(ValidateArgs),
+    /// Wave heights, mean levels, wavelength and Goda–Suzuki reflection from
+    /// a run's surface gauges (also written to RUN/waves.json).
+    Waves(WavesArgs),
+}
+
+#[derive(Debug, Args)]
+struct WavesArgs {
+    /// The run's output folder.
+    run: PathBuf,
+    /// Window start, s (default: five periods before the end of the record).
+    #[arg(long)]
+    from: Option<f64>,
+    /// Window end, s (default: the end of the record).
+    #[arg(long)]
+    to: Option<f64>,
+    /// Wave period, s (default: the paddle's).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Still-water depth, m (default: the paddle's target depth).
+    #[arg(long)]
+    depth: Option<f64>,
 }
 
 #[derive(Debug, Args)]
@@ -155,7 +177,7 @@ where
     let mut args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
     // `sph-cli CASE …` means `sph-cli run CASE …`.
     let first = args.get(1).and_then(|a| a.to_str()).unwrap_or("");
-    let known = ["run", "check", "list", "validate", "help"];
+    let known = ["run", "check", "list", "validate", "waves", "help"];
     if args.len() > 1 && !first.starts_with('-') && !known.contains(&first) {
         args.insert(1, "run".into());
     }
@@ -173,6 +195,22 @@ where
         }
         Command::Check(args) => check(&resolve(&args)?),
         Command::Run(args) => run_with(args, stop),
+        Command::Waves(args) => {
+            let report = wave_analysis::analyse(
+                &args.run,
+                wave_analysis::WaveOptions {
+                    from: args.from,
+                    to: args.to,
+                    period: args.period,
+                    depth: args.depth,
+                },
+            )?;
+            print!("{}", wave_analysis::format_report(&report));
+            let path = args.run.join("waves.json");
+            std::fs::write(&path, serde_json::to_string_pretty(&report)?)
+                .with_context(|| format!("writing {}", path.display()))?;
+            Ok(())
+        }
         Command::Validate(args) => {
             let out = args.out.unwrap_or_else(|| {
                 PathBuf::from("runs").join(match args.tier {

@@ -1,0 +1,295 @@
+//! `sph-cli waves RUN`: wave heights, mean levels, wavelength and the
+//! Goda–Suzuki reflection coefficient from a run's surface gauges.
+//!
+//! Each gauge's record over the window is fitted as
+//! `η(t) = A cos ωt + B sin ωt + c` (least squares), so `H = 2√(A² + B²)`.
+//! For consecutive gauges the phase lag gives the wavenumber
+//! (`k = Δφ/Δx`, unwrapped onto the branch nearest linear theory) and, where
+//! they are 0.05–0.45 wavelengths apart, Goda & Suzuki (1976) split the
+//! incident and reflected waves.
+
+use crate::case::{self, Case, Probe};
+use crate::validate::{column, read_csv};
+use anyhow::{Context, Result};
+use serde::Serialize;
+use sph_waves::dispersion::LinearWave;
+use sph_waves::paddle::PaddleStroke;
+use sph_waves::reflection::{goda_suzuki, harmonic_fit};
+use std::f64::consts::TAU;
+use std::path::Path;
+
+/// The analysis window and wave, as given on the command line.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct WaveOptions {
+    /// Window start, s (default: five periods before the end).
+    pub from: Option<f64>,
+    /// Window end, s (default: the end of the record).
+    pub to: Option<f64>,
+    /// Period, s (default: the paddle's).
+    pub period: Option<f64>,
+    /// Still-water depth, m (default: the paddle's target depth).
+    pub depth: Option<f64>,
+}
+
+/// One surface gauge over the window.
+#[derive(Debug, Clone, Serialize)]
+pub struct GaugeWave {
+    /// Column name.
+    pub name: String,
+    /// Position, m.
+    pub x: f64,
+    /// First-harmonic wave height `2√(A² + B²)`, m.
+    pub height: f64,
+    /// Mean level over the window minus the level at t = 0, m.
+    pub mean_change: f64,
+    /// Phase `atan2(B, A)`, rad.
+    pub phase: f64,
+}
+
+/// Two consecutive gauges.
+#[derive(Debug, Clone, Serialize)]
+pub struct GaugePair {
+    /// Upstream and downstream gauge names.
+    pub gauges: (String, String),
+    /// Their distance, m.
+    pub spacing: f64,
+    /// Wavelength from the phase lag, m.
+    pub wavelength: f64,
+    /// Goda–Suzuki incident height, m (spacing 0.05–0.45 L only).
+    pub incident_height: Option<f64>,
+    /// Goda–Suzuki reflected over incident amplitude.
+    pub reflection: Option<f64>,
+}
+
+/// The whole analysis, as printed and written to `waves.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct WaveReport {
+    /// Period, s.
+    pub period: f64,
+    /// Depth, m.
+    pub depth: f64,
+    /// The paddle's target height, m, where it has one.
+    pub target_height: Option<f64>,
+    /// Linear-theory wavelength, m.
+    pub theory_wavelength: f64,
+    /// The window, s.
+    pub window: (f64, f64),
+    /// Per gauge, in x order.
+    pub gauges: Vec<GaugeWave>,
+    /// Per consecutive pair.
+    pub pairs: Vec<GaugePair>,
+}
+
+/// Analyses the surface gauges of the run in `dir`.
+pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
+    let (case, _) = case::load_case_file(&dir.join("case.ron"))?;
+    let (period, depth, target_height) = wave_of(&case, opts)?;
+    let g = case.fluid.gravity.length();
+    let theory = LinearWave::new(period, depth, g)
+        .with_context(|| format!("no linear wave for T = {period} s, d = {depth} m"))?;
+    let (header, rows) = read_csv(&dir.join("probes.csv"))?;
+    let t = column(&header, &rows, "t")?;
+    let t_end = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let window = (
+        opts.from.unwrap_or(t_end - 5.0 * period),
+        opts.to.unwrap_or(t_end),
+    );
+    anyhow::ensure!(
+        window.1 - window.0 >= period,
+        "the window {:?} s is shorter than one period ({period} s)",
+        window
+    );
+    let mut surface: Vec<(String, f64)> = case
+        .probes
+        .iter()
+        .filter_map(|p| match p {
+            Probe::Surface(s) => Some((s.name.clone(), s.x)),
+            _ => None,
+        })
+        .collect();
+    anyhow::ensure!(!surface.is_empty(), "the case has no Surface probes");
+    surface.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let inside: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] >= window.0 && t[k] <= window.1)
+        .collect();
+    let tw: Vec<f64> = inside.iter().map(|&k| t[k]).collect();
+    let omega = TAU / period;
+    let mut gauges = Vec::new();
+    let mut fits = Vec::new();
+    for (name, x) in &surface {
+        let eta = column(&header, &rows, name)?;
+        let ew: Vec<f64> = inside.iter().map(|&k| eta[k]).collect();
+        anyhow::ensure!(
+            ew.iter().all(|e| e.is_finite()),
+            "gauge {name} is dry somewhere in the window"
+        );
+        let (a, b) = harmonic_fit(&tw, &ew, omega)
+            .with_context(|| format!("gauge {name}: too few samples in the window"))?;
+        let mean = ew.iter().sum::<f64>() / ew.len() as f64;
+        gauges.push(GaugeWave {
+            name: name.clone(),
+            x: *x,
+            height: 2.0 * a.hypot(b),
+            mean_change: mean - eta[0],
+            phase: b.atan2(a),
+        });
+        fits.push((a, b));
+    }
+    let pairs = (1..gauges.len())
+        .map(|j| pair(&gauges[j - 1], &gauges[j], fits[j - 1], fits[j], theory.k))
+        .collect();
+    Ok(WaveReport {
+        period,
+        depth,
+        target_height,
+        theory_wavelength: theory.length,
+        window,
+        gauges,
+        pairs,
+    })
+}
+
+/// Period, depth and target height: the command line's, else the paddle's.
+fn wave_of(case: &Case, opts: WaveOptions) -> Result<(f64, f64, Option<f64>)> {
+    let stroke = case.paddle.as_ref().map(|p| p.stroke);
+    let (period, depth, target) = match stroke {
+        Some(PaddleStroke::Target {
+            height,
+            period,
+            depth,
+        }) => (Some(period), Some(depth), Some(height)),
+        Some(PaddleStroke::Explicit { period, .. }) => (Some(period), None, None),
+        None => (None, None, None),
+    };
+    let period = opts
+        .period
+        .or(period)
+        .context("no paddle period in the case: give --period")?;
+    let depth = opts
+        .depth
+        .or(depth)
+        .context("no paddle target depth in the case: give --depth")?;
+    Ok((period, depth, target))
+}
+
+fn pair(a: &GaugeWave, b: &GaugeWave, fa: (f64, f64), fb: (f64, f64), k: f64) -> GaugePair {
+    let dl = b.x - a.x;
+    // η ∝ cos(ωt − kx): the phase grows by k Δx downstream, modulo 2π; take
+    // the branch nearest linear theory.
+    let lag = (b.phase - a.phase).rem_euclid(TAU);
+    let turns = ((k * dl - lag) / TAU).round();
+    let k_measured = (lag + TAU * turns) / dl;
+    let fraction = dl * k / TAU;
+    let gs = (0.05..=0.45)
+        .contains(&fraction)
+        .then(|| goda_suzuki(fa.0, fa.1, fb.0, fb.1, k, dl))
+        .flatten();
+    GaugePair {
+        gauges: (a.name.clone(), b.name.clone()),
+        spacing: dl,
+        wavelength: TAU / k_measured,
+        incident_height: gs.map(|r| 2.0 * r.incident),
+        reflection: gs.map(|r| r.coefficient()),
+    }
+}
+
+/// The report as a plain-text table.
+pub fn format_report(r: &WaveReport) -> String {
+    let mut s = format!(
+        "T = {} s, d = {} m, linear theory L = {:.4} m; window t = {:.3}–{:.3} s\n\n",
+        r.period, r.depth, r.theory_wavelength, r.window.0, r.window.1
+    );
+    s += "gauge          x (m)     H (m)   H/target   mean change (mm)\n";
+    for g in &r.gauges {
+        let rel = r
+            .target_height
+            .map(|h| format!("{:>8.1}%", 100.0 * g.height / h))
+            .unwrap_or_else(|| "       –".into());
+        s += &format!(
+            "{:<12} {:>7.3} {:>9.4} {rel} {:>12.2}\n",
+            g.name,
+            g.x,
+            g.height,
+            1e3 * g.mean_change
+        );
+    }
+    s += "\npair                       Δx (m)   L (m)   L/theory   H_I (m)   K_r\n";
+    for p in &r.pairs {
+        let (hi, kr) = match (p.incident_height, p.reflection) {
+            (Some(h), Some(k)) => (format!("{h:.4}"), format!("{k:.3}")),
+            _ => ("–".into(), "– (spacing outside 0.05–0.45 L)".into()),
+        };
+        s += &format!(
+            "{:<26} {:>6.3} {:>7.4} {:>9.1}% {:>9} {:>5}\n",
+            format!("{} → {}", p.gauges.0, p.gauges.1),
+            p.spacing,
+            p.wavelength,
+            100.0 * p.wavelength / r.theory_wavelength,
+            hi,
+            kr
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gauge(name: &str, x: f64, a: f64, b: f64) -> GaugeWave {
+        GaugeWave {
+            name: name.into(),
+            x,
+            height: 2.0 * a.hypot(b),
+            mean_change: 0.0,
+            phase: b.atan2(a),
+        }
+    }
+
+    /// η = a_I cos(ωt − kx) + a_R cos(ωt + kx): A = a_I cos kx + a_R cos kx,
+    /// B = a_I sin kx − a_R sin kx.
+    fn fit_at(x: f64, k: f64, ai: f64, ar: f64) -> (f64, f64) {
+        let (s, c) = (k * x).sin_cos();
+        (ai * c + ar * c, ai * s - ar * s)
+    }
+
+    #[test]
+    fn a_progressive_wave_gives_its_wavelength_and_no_reflection() {
+        let k = TAU / 1.2;
+        for (x1, x2) in [(0.5, 0.8), (1.0, 2.9), (0.0, 0.1)] {
+            let (f1, f2) = (fit_at(x1, k, 0.03, 0.0), fit_at(x2, k, 0.03, 0.0));
+            let p = pair(
+                &gauge("a", x1, f1.0, f1.1),
+                &gauge("b", x2, f2.0, f2.1),
+                f1,
+                f2,
+                k,
+            );
+            assert!(
+                (p.wavelength - 1.2).abs() < 1e-9,
+                "{x1}–{x2}: {}",
+                p.wavelength
+            );
+            if let Some(kr) = p.reflection {
+                assert!(kr.abs() < 1e-9);
+                assert!((p.incident_height.unwrap() - 0.06).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn goda_suzuki_separates_a_partial_standing_wave() {
+        let k = TAU / 1.2;
+        let (x1, x2) = (1.0, 1.3); // a quarter wavelength apart
+        let (f1, f2) = (fit_at(x1, k, 0.03, 0.006), fit_at(x2, k, 0.03, 0.006));
+        let p = pair(
+            &gauge("a", x1, f1.0, f1.1),
+            &gauge("b", x2, f2.0, f2.1),
+            f1,
+            f2,
+            k,
+        );
+        assert!((p.reflection.unwrap() - 0.2).abs() < 1e-9);
+        assert!((p.incident_height.unwrap() - 0.06).abs() < 1e-9);
+    }
+}
