@@ -56,7 +56,7 @@ fn bench_rates(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new(format!("{n}"), threads), |b| {
             pool.install(|| {
                 b.iter(|| {
-                    pressure.update(&particles.rho, &eos, &settings);
+                    pressure.update(&particles, &eos, &settings);
                     evaluate_fluid_rates(
                         &settings,
                         black_box(&particles),

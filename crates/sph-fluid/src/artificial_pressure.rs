@@ -20,7 +20,29 @@ pub fn artificial_pressure_coefficient(p: f64, rho: f64, ap: &ArtificialPressure
 /// `f_ij^n` with `f_ij = W(r_ij)/W(dx)`.
 #[inline]
 pub fn artificial_pressure_factor(w_r: f64, inv_w_dx: f64, n: i32) -> f64 {
-    (w_r * inv_w_dx).powi(n)
+    integer_power(w_r * inv_w_dx, n.unsigned_abs())
+}
+
+/// `x^n` for `n ≥ 0` by repeated squaring, inline. The same operations in
+/// the same order as the `powi` library routine (`__powidf2`), so bit for
+/// bit the same result; `powi` was a call per pair and a tenth of the pair
+/// loop (LLVM turns a special case for `n = 4` back into the call). The
+/// setting requires `n ≥ 1`.
+#[inline]
+pub fn integer_power(mut x: f64, n: u32) -> f64 {
+    let mut e = n;
+    let mut acc = 1.0;
+    loop {
+        if e & 1 != 0 {
+            acc *= x;
+        }
+        e >>= 1;
+        if e == 0 {
+            break;
+        }
+        x *= x;
+    }
+    acc
 }
 
 #[cfg(test)]
@@ -49,5 +71,12 @@ mod tests {
             "f = 1 at r = dx"
         );
         assert_eq!(artificial_pressure_factor(1.0, 0.5, 4), 0.0625);
+        // Bit for bit the library's powi, for every n the setting allows.
+        for n in 0..=12 {
+            for k in 1..1000 {
+                let f = k as f64 * 1.234_567e-3;
+                assert_eq!(integer_power(f, n), f.powi(n as i32), "{f}^{n}");
+            }
+        }
     }
 }

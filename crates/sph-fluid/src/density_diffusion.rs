@@ -49,15 +49,15 @@ mod tests {
 
     #[test]
     fn the_hydrostatic_difference_is_the_tait_density_of_rho_g_dz() {
-        // Water, c0 = 20: j one metre below i has p_j − p_i = ρ0 g.
+        // Water, c0 = 20: j 0.1 m below i has p_j − p_i = 0.1 ρ0 g.
         let (rho0, c0, gamma) = (1000.0, 20.0, 7.0);
         let b = c0 * c0 * rho0 / gamma;
-        let g_dot_r = -9.81 * -1.0;
+        let g_dot_r = -9.81 * -0.1;
         let d = hydrostatic_density_difference(rho0, b, 1.0 / gamma, g_dot_r);
-        let exact = rho0 * ((1.0 + rho0 * 9.81 / b).powf(1.0 / gamma) - 1.0);
+        let exact = rho0 * ((1.0 + rho0 * 0.981 / b).powf(1.0 / gamma) - 1.0);
         assert_relative_eq!(d, exact, max_relative = 1e-14);
-        // To first order, Δρ = Δp / c0².
-        assert_relative_eq!(d, rho0 * 9.81 / (c0 * c0), max_relative = 0.05);
+        // To first order, Δρ = Δp / c0²; the next order is (1 − 1/γ) Δp/(2B) ≈ 0.7%.
+        assert_relative_eq!(d, rho0 * 0.981 / (c0 * c0), max_relative = 0.01);
         assert!(hydrostatic_density_difference(rho0, b, 1.0 / gamma, 0.0).abs() < 1e-15);
     }
 }

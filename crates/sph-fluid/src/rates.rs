@@ -27,35 +27,64 @@ impl FluidRates {
     }
 }
 
+/// One particle's inputs to the pair loop, packed into one 64-byte cache
+/// line so that a neighbour costs one load and one bounds check.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(64))]
+pub struct PairInput {
+    /// Position.
+    pub pos: DVec2,
+    /// Velocity.
+    pub vel: DVec2,
+    /// Density.
+    pub rho: f64,
+    /// Mass.
+    pub mass: f64,
+    /// `(p + p_b)/ρ²`, with the background pressure `p_b`.
+    pub p_rho2: f64,
+    /// `R` of the artificial pressure.
+    pub r_art: f64,
+}
+
 /// Per-particle quantities computed once per evaluation, before the pair loop.
 #[derive(Debug, Clone, Default)]
 pub struct PressureFields {
     /// `p_i` from Eq. 9.
     pub p: Vec<f64>,
-    /// `(p_i + p_b)/ρ_i²`, with the background pressure `p_b`.
-    pub p_rho2: Vec<f64>,
-    /// `R_i` of the artificial pressure.
-    pub r_art: Vec<f64>,
+    /// The pair loop's inputs, one per particle.
+    pub packed: Vec<PairInput>,
 }
 
 impl PressureFields {
     /// Evaluates the equation of state and the artificial-pressure
-    /// coefficients for every particle.
-    pub fn update(&mut self, rho: &[f64], eos: &Tait, settings: &FluidSettings) {
-        let n = rho.len();
+    /// coefficients for every particle and packs the pair loop's inputs.
+    pub fn update(&mut self, particles: &Particles, eos: &Tait, settings: &FluidSettings) {
+        let n = particles.len();
         self.p.resize(n, 0.0);
-        self.p_rho2.resize(n, 0.0);
-        self.r_art.resize(n, 0.0);
+        self.packed.resize(n, PairInput::default());
         let ap = &settings.artificial_pressure;
         let p_b = settings.background_pressure;
-        (&mut self.p, &mut self.p_rho2, &mut self.r_art)
+        let (pos, vel, rho, mass) = (
+            &particles.pos,
+            &particles.vel,
+            &particles.rho,
+            &particles.mass,
+        );
+        (&mut self.p, &mut self.packed)
             .into_par_iter()
-            .zip(rho.par_iter())
+            .enumerate()
             .with_min_len(1024)
-            .for_each(|((p, p_rho2, r_art), &rho)| {
+            .for_each(|(i, (p, packed))| {
+                let rho = rho[i];
                 *p = eos.pressure(rho);
-                *p_rho2 = (*p + p_b) / (rho * rho);
-                *r_art = artificial_pressure_coefficient(*p, rho, ap);
+                *packed = PairInput {
+                    pos: pos[i],
+                    vel: vel[i],
+                    rho,
+                    mass: mass[i],
+                    p_rho2: (*p + p_b) / (rho * rho),
+                    r_art: artificial_pressure_coefficient(*p, rho, ap),
+                };
             });
     }
 }
@@ -141,17 +170,39 @@ fn with_viscosity<K: Kernel>(
     match settings.viscosity {
         Viscosity::LoShao { eta_over_h } => {
             let visc = LoShao::new(settings.nu, eta_over_h, h);
-            pair_loop(kernel, visc, consts, particles, pressure, list, bbox, rates)
+            with_exponent(kernel, visc, consts, particles, pressure, list, bbox, rates)
         }
         Viscosity::Artificial { alpha } => {
             let visc = ArtificialViscosity::new(alpha, settings.c0, h);
-            pair_loop(kernel, visc, consts, particles, pressure, list, bbox, rates)
+            with_exponent(kernel, visc, consts, particles, pressure, list, bbox, rates)
         }
     }
 }
 
+/// The paper's artificial-pressure exponent `n = 4` gets a loop of its own,
+/// where `f^4` compiles to two multiplications.
 #[allow(clippy::too_many_arguments)]
-fn pair_loop<K: Kernel, V: ViscousTerm>(
+fn with_exponent<K: Kernel, V: ViscousTerm>(
+    kernel: K,
+    visc: V,
+    c: PairConstants,
+    particles: &Particles,
+    pressure: &PressureFields,
+    list: &NeighbourList,
+    bbox: &GridBox,
+    rates: &mut FluidRates,
+) {
+    if c.n == 4 {
+        pair_loop::<K, V, 4>(kernel, visc, c, particles, pressure, list, bbox, rates)
+    } else {
+        pair_loop::<K, V, 0>(kernel, visc, c, particles, pressure, list, bbox, rates)
+    }
+}
+
+/// The pair loop; `N` is the artificial-pressure exponent when it is known
+/// at compile time, 0 for "read it from `c.n`".
+#[allow(clippy::too_many_arguments)]
+fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     kernel: K,
     visc: V,
     c: PairConstants,
@@ -163,26 +214,21 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
 ) {
     let n = particles.len();
     rates.resize(n);
-    let (pos, vel, rho, mass) = (
-        &particles.pos,
-        &particles.vel,
-        &particles.rho,
-        &particles.mass,
-    );
+    let packed = &pressure.packed;
+    debug_assert_eq!(packed.len(), n, "PressureFields::update was not called");
     rates
         .dvel
         .par_iter_mut()
         .zip(rates.drho.par_iter_mut())
+        .zip(packed.par_iter())
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, (dvel, drho))| {
-            let (pi, ui, rho_i) = (pos[i], vel[i], rho[i]);
-            let (p_rho2_i, r_i) = (pressure.p_rho2[i], pressure.r_art[i]);
+        .for_each(|(i, ((dvel, drho), a))| {
             let mut acc = DVec2::ZERO;
             let mut drho_i = 0.0;
             for &j in list.neighbours(i) {
-                let j = j as usize;
-                let r_ij = bbox.min_image(pi - pos[j]);
+                let b = &packed[j as usize];
+                let r_ij = bbox.min_image(a.pos - b.pos);
                 let r2 = r_ij.length_squared();
                 if r2 >= c.support2 {
                     continue;
@@ -194,8 +240,8 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
                 } else {
                     DVec2::ZERO
                 };
-                let u_ij = ui - vel[j];
-                let m_j = mass[j];
+                let u_ij = a.vel - b.vel;
+                let m_j = b.mass;
                 drho_i += continuity_pair(m_j, u_ij, grad_w);
                 if c.delta_h_c0 > 0.0 {
                     let rho_h = hydrostatic_density_difference(
@@ -204,26 +250,27 @@ fn pair_loop<K: Kernel, V: ViscousTerm>(
                         c.inv_gamma,
                         -c.gravity.dot(r_ij),
                     );
-                    let psi_ji = rho[j] - rho_i - rho_h;
+                    let psi_ji = b.rho - a.rho - rho_h;
                     drho_i += density_diffusion_pair(
                         c.delta_h_c0,
                         psi_ji,
                         r_ij,
                         r2 + c.eta2,
                         grad_w,
-                        m_j / rho[j],
+                        m_j / b.rho,
                     );
                 }
                 let artificial = if c.artificial {
-                    (r_i + pressure.r_art[j]) * artificial_pressure_factor(w, c.inv_w_dx, c.n)
+                    let n = if N > 0 { N as i32 } else { c.n };
+                    (a.r_art + b.r_art) * artificial_pressure_factor(w, c.inv_w_dx, n)
                 } else {
                     0.0
                 };
-                acc += pressure_pair(m_j, p_rho2_i, pressure.p_rho2[j], artificial, grad_w);
+                acc += pressure_pair(m_j, a.p_rho2, b.p_rho2, artificial, grad_w);
                 acc += visc.pair(&ViscousPair {
                     m_j,
-                    rho_i,
-                    rho_j: rho[j],
+                    rho_i: a.rho,
+                    rho_j: b.rho,
                     r_ij,
                     r2,
                     u_ij,

@@ -131,7 +131,7 @@ impl Solver {
             self.rebuild_neighbours()?;
         }
         self.pressure
-            .update(&self.particles.rho, &self.eos, &self.settings);
+            .update(&self.particles, &self.eos, &self.settings);
         evaluate_fluid_rates(
             &self.settings,
             &self.particles,

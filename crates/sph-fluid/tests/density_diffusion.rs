@@ -126,7 +126,7 @@ fn the_hydrostatic_correction_leaves_a_column_at_rest_alone() {
     cache.rebuild(&pos).unwrap();
     let mut pressure = PressureFields::default();
     pressure.update(
-        &particles.rho,
+        &particles,
         &Tait::new(rho0, settings.c0, settings.gamma),
         &settings,
     );
