@@ -3,6 +3,7 @@
 //! The wavesph command line. [`run`] is the whole program, so that tests can
 //! drive it without spawning a process.
 
+pub mod bench;
 pub mod case;
 pub mod output;
 pub mod overrides;
@@ -40,9 +41,34 @@ enum Command {
     /// Run the cavity and wedge validation, compare with the references and
     /// write a Markdown report with SVG plots; fails if a check fails.
     Validate(ValidateArgs),
+    /// Time a fixed number of steps of a case (no output): particles, steps,
+    /// wall time, particle-evaluations per second, threads.
+    Bench(BenchArgs),
     /// Wave heights, mean levels, wavelength and Goda–Suzuki reflection from
     /// a run's surface gauges (also written to RUN/waves.json).
     Waves(WavesArgs),
+}
+
+#[derive(Debug, Args)]
+struct BenchArgs {
+    /// A case name from cases/ or a path to a .ron file.
+    #[arg(default_value = "dambreak")]
+    case: String,
+    /// Particle spacing, m (default: the case's).
+    #[arg(long)]
+    dx: Option<f64>,
+    /// Override any case field, as for `run`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    set: Vec<String>,
+    /// Timed steps.
+    #[arg(long, default_value_t = 50)]
+    steps: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Also print the result as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -177,7 +203,7 @@ where
     let mut args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
     // `sph-cli CASE …` means `sph-cli run CASE …`.
     let first = args.get(1).and_then(|a| a.to_str()).unwrap_or("");
-    let known = ["run", "check", "list", "validate", "waves", "help"];
+    let known = ["run", "check", "list", "validate", "waves", "bench", "help"];
     if args.len() > 1 && !first.starts_with('-') && !known.contains(&first) {
         args.insert(1, "run".into());
     }
@@ -195,6 +221,21 @@ where
         }
         Command::Check(args) => check(&resolve(&args)?),
         Command::Run(args) => run_with(args, stop),
+        Command::Bench(args) => {
+            let case = resolve(&CaseArgs {
+                case: Some(args.case),
+                resume: None,
+                dx: args.dx,
+                t_end: None,
+                set: args.set,
+            })?;
+            let result = in_pool(args.threads, || bench::bench(&case, args.steps))?;
+            print!("{}", bench::format_bench(&result));
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&result)?);
+            }
+            Ok(())
+        }
         Command::Waves(args) => {
             let report = wave_analysis::analyse(
                 &args.run,
