@@ -98,7 +98,7 @@ fn the_steady_profile_is_linear_with_the_no_slip_lines_at_the_first_wall_rows() 
     // effective gap is GAP + dx (measured: + 0.97 dx; at dx = 0.01, + 0.83 dx).
     // Allowed: between the surfaces themselves and 3/4 dx beyond each.
     assert!(
-        effective_gap >= 0.99 * GAP && effective_gap <= GAP + 1.5 * DX,
+        (0.99 * GAP..=GAP + 1.5 * DX).contains(&effective_gap),
         "{effective_gap}"
     );
     // Symmetric walls: u = U/2 at mid-gap, within 3% of U (measured 1.4%).
