@@ -264,6 +264,14 @@ where
     }
 }
 
+/// The process's resident memory (Linux `VmRSS`), bytes.
+fn resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
 /// Runs `f` on `threads` worker threads, or on rayon's default pool.
 fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<R> + Send) -> Result<R> {
     match threads {
@@ -332,8 +340,19 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
 }
 
 fn check(case: &case::Case) -> Result<()> {
+    let resident_before = resident_bytes();
     let built = case::build(case)?;
-    let (solver, bodies) = (built.solver, built.flume.bodies);
+    let (mut solver, mut flume) = (built.solver, built.flume);
+    // One step to allocate every buffer, then a few on the clock.
+    solver.step(&mut flume).context("first step")?;
+    let resident_after = resident_bytes();
+    const TIMED: u32 = 3;
+    let clock = std::time::Instant::now();
+    for _ in 0..TIMED {
+        solver.step(&mut flume).context("timed step")?;
+    }
+    let step_seconds = clock.elapsed().as_secs_f64() / f64::from(TIMED);
+    let bodies = &flume.bodies;
     let s = solver.settings();
     let h = s.h();
     let g = s.gravity.length();
@@ -363,9 +382,6 @@ fn check(case: &case::Case) -> Result<()> {
     let steps = (case.time.end / dt).ceil();
     let nf = solver.particles().len();
     let nb = bodies.particles().len();
-    // Measured: about 6.6e6 fluid particle-evaluations per second on 2 cores (docs/performance.md).
-    let cost = steps * 4.0 * nf as f64 / 6.6e6;
-    let memory = (nf as f64 * 600.0 + nb as f64 * 200.0) / 1e6;
     println!("case        {}", case.name);
     println!(
         "particles   {nf} fluid, {nb} boundary in {} bodies",
@@ -386,8 +402,18 @@ fn check(case: &case::Case) -> Result<()> {
         case.time.end, case.time.output_interval
     );
     println!(
-        "cost        ≈ {:.0} s on 2 cores; memory ≈ {memory:.0} MB",
-        cost
+        "cost        ≈ {:.0} s on {} threads ({:.2e} s a step, measured over {TIMED} steps here)",
+        steps * step_seconds,
+        rayon::current_num_threads(),
+        step_seconds
     );
+    match (resident_before, resident_after) {
+        (Some(b), Some(a)) => println!(
+            "memory      {:.1} MB resident for the run, {:.0} B per particle",
+            a.saturating_sub(b) as f64 / 1e6,
+            a.saturating_sub(b) as f64 / (nf + nb) as f64
+        ),
+        _ => println!("memory      (not measurable here: no /proc/self/status)"),
+    }
     Ok(())
 }
