@@ -31,7 +31,10 @@ fn run(args: &[String]) -> Result<(), String> {
                 nu: 0.01,
                 gravity: DVec2::ZERO,
                 shifting: if a > 0.0 {
-                    Shifting::Lind { a }
+                    Shifting::Lind {
+                        a,
+                        max_shift_over_dx: None,
+                    }
                 } else {
                     Shifting::None
                 },

@@ -134,12 +134,23 @@ impl FluidSettings {
         }
         self.viscosity.validate()?;
         self.artificial_pressure.validate()?;
-        if let Shifting::Lind { a } = self.shifting
+        if let Shifting::Lind { a, .. } = self.shifting
             && !(a.is_finite() && a >= 0.0)
         {
             return Err((
                 "shifting.a",
                 format!("must be finite and non-negative, got {a}"),
+            ));
+        }
+        if let Shifting::Lind {
+            max_shift_over_dx: Some(m),
+            ..
+        } = self.shifting
+            && !(m.is_finite() && m > 0.0)
+        {
+            return Err((
+                "shifting.max_shift_over_dx",
+                format!("must be finite and positive, got {m}"),
             ));
         }
         if let DensityFilter::Shepard { every: 0 } = self.density_filter {
@@ -287,6 +298,12 @@ pub enum Shifting {
     Lind {
         /// The dimensionless coefficient `A` (Lind et al. suggest 1–6; 2 here).
         a: f64,
+        /// The longest shift of one step, in units of `dx` (none by default).
+        /// A large `A` moves particles next to a wall by a sizeable part of a
+        /// spacing in one step, through the repulsion; a cap keeps the shift
+        /// a correction.
+        #[serde(default)]
+        max_shift_over_dx: Option<f64>,
     },
 }
 

@@ -89,8 +89,13 @@ impl Solver {
         {
             self.apply_shepard_filter()?;
         }
-        if let Shifting::Lind { a } = self.settings.shifting {
-            self.apply_shifting(a, ts.dt, coupling)?;
+        if let Shifting::Lind {
+            a,
+            max_shift_over_dx,
+        } = self.settings.shifting
+        {
+            let cap = max_shift_over_dx.map_or(f64::INFINITY, |m| m * self.settings.dx);
+            self.apply_shifting(a, cap, ts.dt, coupling)?;
         }
         let (t, dt) = (self.clock.time, ts.dt);
         coupling
@@ -173,6 +178,7 @@ impl Solver {
     fn apply_shifting(
         &mut self,
         a: f64,
+        cap: f64,
         dt: f64,
         coupling: &mut dyn Coupling,
     ) -> Result<(), FluidError> {
@@ -205,7 +211,16 @@ impl Solver {
             .pos
             .par_iter_mut()
             .zip(grad_c.par_iter())
-            .for_each(|(p, g)| *p = bbox.wrap(*p - d * *g));
+            .for_each(|(p, g)| {
+                let shift = -d * *g;
+                let len = shift.length();
+                let shift = if len > cap {
+                    shift * (cap / len)
+                } else {
+                    shift
+                };
+                *p = bbox.wrap(*p + shift)
+            });
         self.shift_scratch = grad_c;
         Ok(())
     }

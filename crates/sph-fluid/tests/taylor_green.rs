@@ -22,7 +22,10 @@ fn taylor_green_energy_decays_at_the_viscous_rate() {
         // breaks up into noise that the viscosity then dissipates. Shifting
         // keeps the arrangement regular; see docs/validation.md for the
         // figures with and without it.
-        shifting: Shifting::Lind { a: SHIFT_A },
+        shifting: Shifting::Lind {
+            a: SHIFT_A,
+            max_shift_over_dx: None,
+        },
         ..FluidSettings::default()
     };
     let tg = TaylorGreen { u: U, side: 50 };
