@@ -2,7 +2,7 @@
 //! table row. Driven by `validation/fluid.sh`.
 //!
 //! ```text
-//! fluid_validation taylor-green SIDE SHIFT_A      # SHIFT_A = 0 for none
+//! fluid_validation taylor-green SIDE SHIFT_A [NU]  # SHIFT_A = 0 for none; NU = 0.01 (Re 100)
 //! fluid_validation drop DX H_OVER_DX
 //! ```
 
@@ -25,10 +25,15 @@ fn run(args: &[String]) -> Result<(), String> {
         Some("taylor-green") => {
             let side: usize = arg(args, 1, "SIDE")?;
             let a: f64 = arg(args, 2, "SHIFT_A")?;
+            let nu: f64 = if args.len() > 3 {
+                arg(args, 3, "NU")?
+            } else {
+                0.01
+            };
             let settings = FluidSettings {
                 rho0: 1.0,
                 c0: 10.0,
-                nu: 0.01,
+                nu,
                 gravity: DVec2::ZERO,
                 shifting: if a > 0.0 {
                     Shifting::Lind {
@@ -43,7 +48,7 @@ fn run(args: &[String]) -> Result<(), String> {
             let (rate, steps) = TaylorGreen { u: 1.0, side }
                 .measured_decay_rate(settings, 1.0)
                 .map_err(|e| e.to_string())?;
-            let exact = TaylorGreen::exact_decay_rate(0.01);
+            let exact = TaylorGreen::exact_decay_rate(nu);
             let shift = if a > 0.0 {
                 format!("Lind, A = {a}")
             } else {
