@@ -60,6 +60,10 @@ impl Check {
 
 /// A number for a table: 4 significant digits.
 pub fn fmt(v: f64) -> String {
+    if v.is_nan() {
+        // No value: a theory past its range (Wagner after the chines wet).
+        return "–".into();
+    }
     if !v.is_finite() {
         return format!("{v}");
     }
