@@ -40,7 +40,7 @@ pub struct GaugeWave {
     pub x: f64,
     /// First-harmonic wave height `2√(A² + B²)`, m.
     pub height: f64,
-    /// Mean level over the window minus the level at t = 0, m.
+    /// Mean level over the window (the fit's constant) minus the level at t = 0, m.
     pub mean_change: f64,
     /// Phase `atan2(B, A)`, rad.
     pub phase: f64,
@@ -125,7 +125,14 @@ pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
         );
         let (a, b) = harmonic_fit(&tw, &ew, omega)
             .with_context(|| format!("gauge {name}: too few samples in the window"))?;
-        let mean = ew.iter().sum::<f64>() / ew.len() as f64;
+        // The fit's constant: the record's mean less the harmonic's over the
+        // window (the normal equation of `c`), so a window that is not a
+        // whole number of periods does not bias the level.
+        let m = ew.len() as f64;
+        let (mc, ms) = tw.iter().fold((0.0, 0.0), |(c, s), &t| {
+            (c + (omega * t).cos() / m, s + (omega * t).sin() / m)
+        });
+        let mean = ew.iter().sum::<f64>() / m - a * mc - b * ms;
         gauges.push(GaugeWave {
             name: name.clone(),
             x: *x,
