@@ -215,7 +215,7 @@ where
                 let about = case::load_case_file(&path)
                     .map(|(c, _)| c.description)
                     .unwrap_or_else(|e| format!("(invalid: {e})"));
-                println!("{name:<12} {about}");
+                println!("{name:<14} {about}");
             }
             Ok(())
         }
