@@ -10,6 +10,8 @@
 use crate::case::{self, Case};
 use anyhow::{Context, Result};
 use serde::Serialize;
+use sph_waves::bodies::fluid::Solver;
+use sph_waves::flume::Flume;
 use std::time::Instant;
 
 /// Untimed steps before the clock starts.
@@ -36,21 +38,34 @@ pub struct BenchResult {
     pub threads: usize,
 }
 
+/// Steps `solver` `warm_up` times untimed, then `steps` times on the clock.
+/// Returns the timed evaluations and wall seconds.
+pub fn time_steps(
+    solver: &mut Solver,
+    coupling: &mut Flume,
+    warm_up: u64,
+    steps: u64,
+) -> Result<(u64, f64)> {
+    for _ in 0..warm_up {
+        solver.step(coupling).context("warm-up step")?;
+    }
+    let before = solver.clock().evaluations;
+    let start = Instant::now();
+    for _ in 0..steps {
+        solver.step(coupling).context("timed step")?;
+    }
+    Ok((
+        solver.clock().evaluations - before,
+        start.elapsed().as_secs_f64(),
+    ))
+}
+
 /// Builds `case` and times `steps` steps of it.
 pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
     anyhow::ensure!(steps > 0, "--steps must be at least 1");
     let built = case::build(case)?;
     let (mut solver, mut flume) = (built.solver, built.flume);
-    for _ in 0..WARM_UP {
-        solver.step(&mut flume).context("warm-up step")?;
-    }
-    let before = solver.clock();
-    let start = Instant::now();
-    for _ in 0..steps {
-        solver.step(&mut flume).context("benchmark step")?;
-    }
-    let wall_seconds = start.elapsed().as_secs_f64();
-    let evaluations = solver.clock().evaluations - before.evaluations;
+    let (evaluations, wall_seconds) = time_steps(&mut solver, &mut flume, WARM_UP, steps)?;
     let fluid_particles = solver.particles().len();
     Ok(BenchResult {
         case: case.name.clone(),

@@ -344,14 +344,11 @@ fn check(case: &case::Case) -> Result<()> {
     let built = case::build(case)?;
     let (mut solver, mut flume) = (built.solver, built.flume);
     // One step to allocate every buffer, then a few on the clock.
-    solver.step(&mut flume).context("first step")?;
+    bench::time_steps(&mut solver, &mut flume, 1, 0)?;
     let resident_after = resident_bytes();
-    const TIMED: u32 = 3;
-    let clock = std::time::Instant::now();
-    for _ in 0..TIMED {
-        solver.step(&mut flume).context("timed step")?;
-    }
-    let step_seconds = clock.elapsed().as_secs_f64() / f64::from(TIMED);
+    const TIMED: u64 = 3;
+    let (_, seconds) = bench::time_steps(&mut solver, &mut flume, 0, TIMED)?;
+    let step_seconds = seconds / TIMED as f64;
     let bodies = &flume.bodies;
     let s = solver.settings();
     let h = s.h();

@@ -119,36 +119,35 @@ pub fn evaluate_fluid_rates(
     bbox: &GridBox,
     rates: &mut FluidRates,
 ) {
+    debug_assert_eq!(
+        pressure.packed.len(),
+        particles.len(),
+        "PressureFields::update was not called"
+    );
+    let inputs = PairInputs {
+        packed: &pressure.packed,
+        list,
+        bbox,
+    };
     let h = settings.h();
     match settings.kernel {
-        KernelKind::CubicSpline => with_viscosity(
-            CubicSpline::new(h),
-            settings,
-            particles,
-            pressure,
-            list,
-            bbox,
-            rates,
-        ),
-        KernelKind::WendlandC2 => with_viscosity(
-            WendlandC2::new(h),
-            settings,
-            particles,
-            pressure,
-            list,
-            bbox,
-            rates,
-        ),
+        KernelKind::CubicSpline => with_viscosity(CubicSpline::new(h), settings, inputs, rates),
+        KernelKind::WendlandC2 => with_viscosity(WendlandC2::new(h), settings, inputs, rates),
     }
+}
+
+/// What the pair loop reads: the packed particles, their neighbours, the box.
+#[derive(Clone, Copy)]
+struct PairInputs<'a> {
+    packed: &'a [PairInput],
+    list: &'a NeighbourList,
+    bbox: &'a GridBox,
 }
 
 fn with_viscosity<K: Kernel>(
     kernel: K,
     settings: &FluidSettings,
-    particles: &Particles,
-    pressure: &PressureFields,
-    list: &NeighbourList,
-    bbox: &GridBox,
+    inputs: PairInputs<'_>,
     rates: &mut FluidRates,
 ) {
     let h = settings.h();
@@ -170,52 +169,42 @@ fn with_viscosity<K: Kernel>(
     match settings.viscosity {
         Viscosity::LoShao { eta_over_h } => {
             let visc = LoShao::new(settings.nu, eta_over_h, h);
-            with_exponent(kernel, visc, consts, particles, pressure, list, bbox, rates)
+            with_exponent(kernel, visc, consts, inputs, rates)
         }
         Viscosity::Artificial { alpha } => {
             let visc = ArtificialViscosity::new(alpha, settings.c0, h);
-            with_exponent(kernel, visc, consts, particles, pressure, list, bbox, rates)
+            with_exponent(kernel, visc, consts, inputs, rates)
         }
     }
 }
 
 /// The paper's artificial-pressure exponent `n = 4` gets a loop of its own,
 /// where `f^4` compiles to two multiplications.
-#[allow(clippy::too_many_arguments)]
 fn with_exponent<K: Kernel, V: ViscousTerm>(
     kernel: K,
     visc: V,
     c: PairConstants,
-    particles: &Particles,
-    pressure: &PressureFields,
-    list: &NeighbourList,
-    bbox: &GridBox,
+    inputs: PairInputs<'_>,
     rates: &mut FluidRates,
 ) {
     if c.n == 4 {
-        pair_loop::<K, V, 4>(kernel, visc, c, particles, pressure, list, bbox, rates)
+        pair_loop::<K, V, 4>(kernel, visc, c, inputs, rates)
     } else {
-        pair_loop::<K, V, 0>(kernel, visc, c, particles, pressure, list, bbox, rates)
+        pair_loop::<K, V, 0>(kernel, visc, c, inputs, rates)
     }
 }
 
 /// The pair loop; `N` is the artificial-pressure exponent when it is known
 /// at compile time, 0 for "read it from `c.n`".
-#[allow(clippy::too_many_arguments)]
 fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     kernel: K,
     visc: V,
     c: PairConstants,
-    particles: &Particles,
-    pressure: &PressureFields,
-    list: &NeighbourList,
-    bbox: &GridBox,
+    inputs: PairInputs<'_>,
     rates: &mut FluidRates,
 ) {
-    let n = particles.len();
-    rates.resize(n);
-    let packed = &pressure.packed;
-    debug_assert_eq!(packed.len(), n, "PressureFields::update was not called");
+    let PairInputs { packed, list, bbox } = inputs;
+    rates.resize(packed.len());
     rates
         .dvel
         .par_iter_mut()
