@@ -23,6 +23,7 @@ mod eos;
 mod error;
 mod hooks;
 pub mod momentum;
+mod neighbour_lanes;
 mod neighbours;
 mod particles;
 mod rates;

@@ -1,12 +1,18 @@
 //! The fluid's time derivatives: Eq. 3 and Eq. 4 summed over neighbours.
 
+// Lane loops index several arrays by the lane number `l`; that is the form
+// the vectoriser reads best, and clearer than zipping six iterators.
+#![allow(clippy::needless_range_loop)]
+
 use crate::artificial_pressure::{artificial_pressure_coefficient, artificial_pressure_factor};
 use crate::continuity::continuity_pair;
 use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_difference};
 use crate::momentum::pressure_pair;
+use crate::neighbour_lanes::{LANES, LaneGeometry, NeighbourLanes};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
 use crate::{DensityFilter, FluidSettings, Particles, Tait, Viscosity};
 use glam::DVec2;
+use multiversion::multiversion;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
 
@@ -92,7 +98,6 @@ impl PressureFields {
 /// Constants of one evaluation, shared by all pairs.
 #[derive(Debug, Clone, Copy)]
 struct PairConstants {
-    support2: f64,
     gravity: DVec2,
     artificial: bool,
     n: i32,
@@ -152,7 +157,6 @@ fn with_viscosity<K: Kernel>(
 ) {
     let h = settings.h();
     let consts = PairConstants {
-        support2: kernel.support_radius().powi(2),
         gravity: settings.gravity,
         artificial: settings.artificial_pressure.enabled,
         n: settings.artificial_pressure.n,
@@ -195,7 +199,8 @@ fn with_exponent<K: Kernel, V: ViscousTerm>(
 }
 
 /// The pair loop; `N` is the artificial-pressure exponent when it is known
-/// at compile time, 0 for "read it from `c.n`".
+/// at compile time, 0 for "read it from `c.n`". Particles go to the threads
+/// in blocks; each block is one call of [`rates_of_block`].
 fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     kernel: K,
     visc: V,
@@ -203,70 +208,97 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     inputs: PairInputs<'_>,
     rates: &mut FluidRates,
 ) {
-    let PairInputs { packed, list, bbox } = inputs;
-    rates.resize(packed.len());
+    const BLOCK: usize = 256;
+    rates.resize(inputs.packed.len());
     rates
         .dvel
-        .par_iter_mut()
-        .zip(rates.drho.par_iter_mut())
-        .zip(packed.par_iter())
+        .par_chunks_mut(BLOCK)
+        .zip(rates.drho.par_chunks_mut(BLOCK))
         .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, ((dvel, drho), a))| {
-            let mut acc = DVec2::ZERO;
-            let mut drho_i = 0.0;
-            for &j in list.neighbours(i) {
-                let b = &packed[j as usize];
-                let r_ij = bbox.min_image(a.pos - b.pos);
-                let r2 = r_ij.length_squared();
-                if r2 >= c.support2 {
-                    continue;
+        .for_each(|(k, (dvel, drho))| {
+            rates_of_block::<K, V, N>(kernel, visc, &c, inputs, k * BLOCK, dvel, drho)
+        });
+}
+
+/// Eq. 3 and Eq. 4 for the particles `first..first + dvel.len()`.
+///
+/// Neighbours are evaluated [`LANES`] at a time with no cut-off test (the
+/// kernel is exactly zero beyond its support, and padded lanes are
+/// self-pairs), so the lane loop has no branches and LLVM vectorises it.
+/// Each lane keeps its own partial sums, added up at the end.
+///
+/// Compiled also for AVX-512 and AVX2 and chosen at run time by the CPU's
+/// features. No fused multiply-adds are formed (Rust does not contract
+/// `a * b + c`), so every version gives the same bits.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
+    kernel: K,
+    visc: V,
+    c: &PairConstants,
+    inputs: PairInputs<'_>,
+    first: usize,
+    dvel: &mut [DVec2],
+    drho: &mut [f64],
+) {
+    let PairInputs { packed, list, bbox } = inputs;
+    for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
+        let i = first + k;
+        let a = &packed[i];
+        let mut acc_x = [0.0; LANES];
+        let mut acc_y = [0.0; LANES];
+        let mut acc_rho = [0.0; LANES];
+        for chunk in list.neighbours(i).chunks(LANES) {
+            let b = NeighbourLanes::gather(packed, chunk, i as u32);
+            let g = LaneGeometry::new(&kernel, bbox, a.pos, &b);
+            let mut artificial = [0.0; LANES];
+            if c.artificial {
+                let n = if N > 0 { N as i32 } else { c.n };
+                for l in 0..LANES {
+                    artificial[l] =
+                        (a.r_art + b.r_art[l]) * artificial_pressure_factor(g.w[l], c.inv_w_dx, n);
                 }
-                let r = r2.sqrt();
-                let (w, dw) = kernel.value_and_derivative(r);
-                let grad_w = if r > 0.0 {
-                    r_ij * (dw / r)
-                } else {
-                    DVec2::ZERO
-                };
-                let u_ij = a.vel - b.vel;
-                let m_j = b.mass;
-                drho_i += continuity_pair(m_j, u_ij, grad_w);
-                if c.delta_h_c0 > 0.0 {
+            }
+            for l in 0..LANES {
+                let r_ij = DVec2::new(g.rx[l], g.ry[l]);
+                let grad_w = DVec2::new(g.gx[l], g.gy[l]);
+                let u_ij = DVec2::new(a.vel.x - b.vx[l], a.vel.y - b.vy[l]);
+                let m_j = b.mass[l];
+                let acc = pressure_pair(m_j, a.p_rho2, b.p_rho2[l], artificial[l], grad_w)
+                    + visc.pair(&ViscousPair {
+                        m_j,
+                        rho_i: a.rho,
+                        rho_j: b.rho[l],
+                        r_ij,
+                        r2: g.r2[l],
+                        u_ij,
+                        grad_w,
+                    });
+                acc_x[l] += acc.x;
+                acc_y[l] += acc.y;
+                acc_rho[l] += continuity_pair(m_j, u_ij, grad_w);
+            }
+            if c.delta_h_c0 > 0.0 {
+                for l in 0..LANES {
+                    let r_ij = DVec2::new(g.rx[l], g.ry[l]);
                     let rho_h = hydrostatic_density_difference(
                         c.rho0,
                         c.tait_b,
                         c.inv_gamma,
                         -c.gravity.dot(r_ij),
                     );
-                    let psi_ji = b.rho - a.rho - rho_h;
-                    drho_i += density_diffusion_pair(
+                    let psi_ji = b.rho[l] - a.rho - rho_h;
+                    acc_rho[l] += density_diffusion_pair(
                         c.delta_h_c0,
                         psi_ji,
                         r_ij,
-                        r2 + c.eta2,
-                        grad_w,
-                        m_j / b.rho,
+                        g.r2[l] + c.eta2,
+                        DVec2::new(g.gx[l], g.gy[l]),
+                        b.mass[l] / b.rho[l],
                     );
                 }
-                let artificial = if c.artificial {
-                    let n = if N > 0 { N as i32 } else { c.n };
-                    (a.r_art + b.r_art) * artificial_pressure_factor(w, c.inv_w_dx, n)
-                } else {
-                    0.0
-                };
-                acc += pressure_pair(m_j, a.p_rho2, b.p_rho2, artificial, grad_w);
-                acc += visc.pair(&ViscousPair {
-                    m_j,
-                    rho_i: a.rho,
-                    rho_j: b.rho,
-                    r_ij,
-                    r2,
-                    u_ij,
-                    grad_w,
-                });
             }
-            *dvel = acc + c.gravity;
-            *drho = drho_i;
-        });
+        }
+        *dvel = DVec2::new(acc_x.iter().sum(), acc_y.iter().sum()) + c.gravity;
+        *drho = acc_rho.iter().sum();
+    }
 }

@@ -54,8 +54,9 @@ impl ViscousTerm for LoShao {
         let mu_i = p.rho_i * self.nu;
         let mu_j = p.rho_j * self.nu;
         let rho_sum = p.rho_i + p.rho_j;
-        let coeff = p.m_j * 4.0 * (mu_i + mu_j) / (rho_sum * rho_sum) * p.r_ij.dot(p.grad_w)
-            / (p.r2 + self.eta2);
+        // One division per pair (the pair loop is bound by them).
+        let coeff = p.m_j * 4.0 * (mu_i + mu_j) * p.r_ij.dot(p.grad_w)
+            / (rho_sum * rho_sum * (p.r2 + self.eta2));
         p.u_ij * coeff
     }
 }

@@ -79,20 +79,17 @@ impl Kernel for CubicSpline {
         self.alpha_d * self.inv_h * Self::shape_derivative(r * self.inv_h)
     }
 
+    /// Eq. 6 in the branch-free form `α_d [(2 − q)₊³/4 − (1 − q)₊³]`, with
+    /// `x₊ = max(x, 0)`: the same polynomial on each piece (equal to
+    /// rounding), and exactly zero from `q = 2` on, so a loop over
+    /// neighbours needs no cut-off test and vectorises.
     #[inline]
     fn value_and_derivative(&self, r: f64) -> (f64, f64) {
         let q = r * self.inv_h;
-        let (w, dw) = if q < 1.0 {
-            (
-                1.0 - 1.5 * q * q + 0.75 * q * q * q,
-                -3.0 * q + 2.25 * q * q,
-            )
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            (0.25 * t * t * t, -0.75 * t * t)
-        } else {
-            (0.0, 0.0)
-        };
+        let t = (2.0 - q).max(0.0);
+        let s = (1.0 - q).max(0.0);
+        let w = 0.25 * t * t * t - s * s * s;
+        let dw = 3.0 * s * s - 0.75 * t * t;
         (self.alpha_d * w, self.alpha_d * self.inv_h * dw)
     }
 }

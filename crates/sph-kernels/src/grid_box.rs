@@ -75,6 +75,21 @@ impl GridBox {
         d
     }
 
+    /// [`GridBox::min_image`] for the separation of two positions that are
+    /// both wrapped into the box (so `|d| < L` along a periodic axis): one
+    /// conditional shift as a select, so loops over neighbours vectorise.
+    /// Same result as `min_image` for such separations.
+    #[inline]
+    pub fn min_image_wrapped(&self, mut d: DVec2) -> DVec2 {
+        if self.periodic_x {
+            d.x = shift_once(d.x, self.max.x - self.min.x);
+        }
+        if self.periodic_y {
+            d.y = shift_once(d.y, self.max.y - self.min.y);
+        }
+        d
+    }
+
     /// Wraps a position into `[min, max)` along the periodic axes.
     #[inline]
     pub fn wrap(&self, mut p: DVec2) -> DVec2 {
@@ -114,6 +129,21 @@ fn min_image_1d(d: f64, l: f64) -> f64 {
     }
 }
 
+/// `d − L` above `L/2`, `d + L` below `−L/2`, else `d`: the minimum image
+/// of `|d| < L`.
+#[inline]
+fn shift_once(d: f64, l: f64) -> f64 {
+    let half = 0.5 * l;
+    let shift = if d > half {
+        l
+    } else if d < -half {
+        -l
+    } else {
+        0.0
+    };
+    d - shift
+}
+
 /// Wraps `x` into `[lo, hi)`.
 #[inline]
 fn wrap_into(x: f64, lo: f64, hi: f64) -> f64 {
@@ -143,6 +173,26 @@ mod tests {
             1.0,
             "exactly half a period"
         );
+    }
+
+    #[test]
+    fn min_image_wrapped_matches_min_image_within_one_period() {
+        let b = GridBox::new(DVec2::new(-0.3, 0.1), DVec2::new(1.7, 1.1)).with_periodic(true, true);
+        for k in -400..=400 {
+            // |d| < L on both axes (L = 2 and 1).
+            let d = DVec2::new(k as f64 * 0.004_99, k as f64 * 0.002_4);
+            assert_eq!(b.min_image_wrapped(d), b.min_image(d), "{d}");
+        }
+        for d in [DVec2::new(1.0, 0.5), DVec2::new(-1.0, -0.5)] {
+            assert_eq!(
+                b.min_image_wrapped(d),
+                b.min_image(d),
+                "exactly half a period"
+            );
+        }
+        let open = GridBox::new(DVec2::ZERO, DVec2::ONE);
+        let d = DVec2::new(0.9, -0.8);
+        assert_eq!(open.min_image_wrapped(d), d, "no periodic axis, no shift");
     }
 
     #[test]

@@ -35,6 +35,10 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug {
     }
 
     /// `(W(r), dW/dr)` together; kernels override it to share the work.
+    ///
+    /// Both must be exactly zero from the support radius on: the fluid's
+    /// pair loop evaluates every listed neighbour without a cut-off test
+    /// (so that it vectorises) and relies on far ones adding nothing.
     #[inline]
     fn value_and_derivative(&self, r: f64) -> (f64, f64) {
         (self.value(r), self.derivative(r))

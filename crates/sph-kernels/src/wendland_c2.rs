@@ -75,10 +75,8 @@ impl Kernel for WendlandC2 {
     #[inline]
     fn value_and_derivative(&self, r: f64) -> (f64, f64) {
         let q = r * self.inv_h;
-        if q >= 2.0 {
-            return (0.0, 0.0);
-        }
-        let t = 1.0 - 0.5 * q;
+        // Branch-free: `t` is clamped at 0, so both vanish from q = 2 on.
+        let t = (1.0 - 0.5 * q).max(0.0);
         let t3 = t * t * t;
         (
             self.alpha_d * t3 * t * (2.0 * q + 1.0),

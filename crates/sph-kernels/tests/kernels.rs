@@ -37,6 +37,7 @@ fn gauss(f: impl Fn(f64) -> f64, a: f64, b: f64, pieces: usize) -> f64 {
 trait Radial {
     fn w(&self, r: f64) -> f64;
     fn dw(&self, r: f64) -> f64;
+    fn wdw(&self, r: f64) -> (f64, f64);
     fn support(&self) -> f64;
 }
 
@@ -46,6 +47,9 @@ impl<K: Kernel> Radial for K {
     }
     fn dw(&self, r: f64) -> f64 {
         self.derivative(r)
+    }
+    fn wdw(&self, r: f64) -> (f64, f64) {
+        self.value_and_derivative(r)
     }
     fn support(&self) -> f64 {
         self.support_radius()
@@ -156,6 +160,7 @@ fn kernels_are_non_negative_with_support_exactly_two_h() {
         ] {
             assert_eq!(w(r), 0.0, "{name}: W({r}) ≠ 0 beyond 2h");
             assert_eq!(dw(r), 0.0, "{name}: W'({r}) ≠ 0 beyond 2h");
+            assert_eq!(k.wdw(r), (0.0, 0.0), "{name}: fused (W, W')({r}) ≠ 0");
         }
     }
 }
