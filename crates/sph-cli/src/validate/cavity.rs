@@ -5,6 +5,7 @@ use super::plot::{Axes, Series, line_plot};
 use super::report::{Check, fmt, max_rms, table};
 use super::{Runner, Section, Tier, column, parse_csv, read_csv};
 use anyhow::{Context, Result};
+use sph_waves::bodies::fluid::Shifting;
 use std::path::Path;
 
 const GHIA_U: &str = include_str!("../../data/ghia1982_Re1000_u_vertical_centreline_x0.5.csv");
@@ -71,8 +72,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         Tier::Full => &[50, 100],
     };
     let mut res = Vec::new();
+    let mut shifting = String::new();
     for &n in ns {
         let case = runner.case("cavity", 1.0 / n as f64, &[])?;
+        shifting = describe_shifting(&case.fluid.shifting);
         let (dir, summary) = runner.run(&format!("cavity-{n}"), &case)?;
         let lines = dir.join("lines");
         res.push(Resolution {
@@ -167,10 +170,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         },
         &v_series,
     )?;
-    let mut md = String::from(
+    let mut md = format!(
         "### Lid-driven cavity, Re = 1000 (paper Section 4.1)\n\n\
          `cases/cavity.ron` at t = 60 (L = 1, U = 1, ν = 0.001, c0 = 10, h = 1.33 dx, RK4, \
-         walls 3 particle rows deep, Lind shifting with A = 10), \
+         walls 3 particle rows deep, {shifting}), \
          the last centreline profiles (`lines/*.csv`, Shepard-interpolated) against Ghia et al. (1982) \
          at their interior points. Errors in units of the lid speed.\n\n",
     );
@@ -192,6 +195,21 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         markdown: md,
         checks,
     })
+}
+
+/// The case's shifting, in words for the report.
+fn describe_shifting(s: &Shifting) -> String {
+    match s {
+        Shifting::None => "no particle shifting".into(),
+        Shifting::Lind {
+            a,
+            max_shift_over_dx: None,
+        } => format!("Lind shifting with A = {a}"),
+        Shifting::Lind {
+            a,
+            max_shift_over_dx: Some(cap),
+        } => format!("Lind shifting with A = {a}, at most {cap} dx a step"),
+    }
 }
 
 #[cfg(test)]
