@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 tier="${1:-quick}"
 out="runs/validation-$tier"
 status=0
-cargo run --release -q -p sph-cli -- validate --tier "$tier" --out "$out" || status=$?
+cargo run --release -q -p sph-cli -- validate --tier "$tier" --suite cavity --suite wedge --out "$out" || status=$?
 test -f "$out/report.md" || exit "$status"
 mkdir -p "docs/validation/$tier"
 cp "$out"/*.svg "docs/validation/$tier/"

@@ -94,6 +94,9 @@ struct ValidateArgs {
     /// Quick (coarse, minutes) or full (the resolutions of docs/validation.md).
     #[arg(long, value_enum, default_value = "quick")]
     tier: validate::Tier,
+    /// Which comparisons (repeat the flag; default: all of them).
+    #[arg(long = "suite", value_enum)]
+    suites: Vec<validate::Suite>,
     /// Report and run folder (default: runs/validation-<tier>). Completed
     /// runs of the same case there are reused.
     #[arg(long)]
@@ -259,7 +262,14 @@ where
                     validate::Tier::Full => "validation-full",
                 })
             });
-            in_pool(args.threads, || validate::validate(args.tier, &out, stop))
+            let suites = if args.suites.is_empty() {
+                <validate::Suite as clap::ValueEnum>::value_variants().to_vec()
+            } else {
+                args.suites
+            };
+            in_pool(args.threads, || {
+                validate::validate(args.tier, &suites, &out, stop)
+            })
         }
     }
 }

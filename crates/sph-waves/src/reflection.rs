@@ -46,14 +46,26 @@ pub fn goda_suzuki(a1: f64, b1: f64, a2: f64, b2: f64, k: f64, dl: f64) -> Optio
 /// The least-squares fit `η(t) ≈ A cos ωt + B sin ωt + C` of a record, over
 /// whole samples: returns `(A, B)`.
 pub fn harmonic_fit(t: &[f64], eta: &[f64], omega: f64) -> Option<(f64, f64)> {
-    if t.len() != eta.len() || t.len() < 3 {
+    let (x, _) = least_squares3(t, eta, |ti| [(omega * ti).cos(), (omega * ti).sin(), 1.0])?;
+    Some((x[0], x[1]))
+}
+
+/// The least-squares coefficients `x` of `y(t) ≈ Σ_k x_k f_k(t)` for three
+/// basis functions `f(t) = [f_0, f_1, f_2]`, and the sum of squared
+/// residuals. `None` for mismatched or too short records or a singular fit.
+pub fn least_squares3(
+    t: &[f64],
+    y: &[f64],
+    basis: impl Fn(f64) -> [f64; 3],
+) -> Option<([f64; 3], f64)> {
+    if t.len() != y.len() || t.len() < 3 {
         return None;
     }
-    // Normal equations for [cos, sin, 1].
+    // Normal equations.
     let mut m = [[0.0f64; 3]; 3];
     let mut r = [0.0f64; 3];
-    for (&ti, &e) in t.iter().zip(eta) {
-        let f = [(omega * ti).cos(), (omega * ti).sin(), 1.0];
+    for (&ti, &e) in t.iter().zip(y) {
+        let f = basis(ti);
         for a in 0..3 {
             r[a] += f[a] * e;
             for b in 0..3 {
@@ -62,7 +74,15 @@ pub fn harmonic_fit(t: &[f64], eta: &[f64], omega: f64) -> Option<(f64, f64)> {
         }
     }
     let x = solve3(m, r)?;
-    Some((x[0], x[1]))
+    let residual = t
+        .iter()
+        .zip(y)
+        .map(|(&ti, &e)| {
+            let f = basis(ti);
+            (e - (x[0] * f[0] + x[1] * f[1] + x[2] * f[2])).powi(2)
+        })
+        .sum();
+    Some((x, residual))
 }
 
 /// Solves a 3×3 system by Cramer's rule.

@@ -8,6 +8,7 @@
 //! identical case is reused, so a report can be rebuilt without rerunning.
 
 pub mod cavity;
+pub mod floating;
 pub mod plot;
 pub mod report;
 pub mod wedge;
@@ -28,6 +29,18 @@ pub enum Tier {
     Quick,
     /// The resolutions of docs/validation.md, hours.
     Full,
+}
+
+/// The comparisons `validate` can run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Suite {
+    /// The lid-driven cavity against Ghia et al. (1982), Section 4.1.
+    Cavity,
+    /// The wedge entry against momentum theory and Wagner, Section 4.2.
+    Wedge,
+    /// The floating bodies' still-water draught and natural periods,
+    /// Sections 4.3–4.4.
+    Floating,
 }
 
 /// One suite's part of the report.
@@ -137,20 +150,34 @@ pub fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Result<Vec<f6
 }
 
 /// Runs the tier, writes `out/report.md`, and fails if a check fails.
-pub fn validate(tier: Tier, out: &Path, stop: Arc<AtomicBool>) -> Result<()> {
+pub fn validate(tier: Tier, suites: &[Suite], out: &Path, stop: Arc<AtomicBool>) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runner = Runner {
         out: out.to_path_buf(),
         stop,
     };
-    let sections = [cavity::suite(&runner, tier)?, wedge::suite(&runner, tier)?];
+    let mut sections = Vec::new();
+    for suite in suites {
+        sections.push(match suite {
+            Suite::Cavity => cavity::suite(&runner, tier)?,
+            Suite::Wedge => wedge::suite(&runner, tier)?,
+            Suite::Floating => floating::suite(&runner, tier)?,
+        });
+    }
     let machine = machine();
     let tier_name = match tier {
         Tier::Quick => "quick",
         Tier::Full => "full",
     };
+    let suite_flags: String = suites
+        .iter()
+        .map(|s| {
+            let name = clap::ValueEnum::to_possible_value(s).map(|v| v.get_name().to_string());
+            format!(" --suite {}", name.unwrap_or_default())
+        })
+        .collect();
     let mut md = format!(
-        "Command: `sph-cli validate --tier {tier_name}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
+        "Command: `sph-cli validate --tier {tier_name}{suite_flags}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
         env!("CARGO_PKG_VERSION")
     );
     let mut failed = Vec::new();

@@ -1,0 +1,520 @@
+//! Still-water hydrostatics and free decay of the paper's floating bodies
+//! (Sections 4.3–4.4), with the modified and the unmodified force side by
+//! side.
+//!
+//! Each body of `cases/barge.ron`, `breakwater-a.ron` and `breakwater-b.ron`
+//! is put alone in a still tank with sponges at both ends, given a small
+//! kick (a heave velocity or a roll rate) and left to ring down. Two things
+//! have known answers:
+//!
+//! - **It floats at its draught.** A heaving body's mean keel depth below
+//!   the measured still level, once the motion has died away, must be the
+//!   design draught; for the roll-only barge (heave held) the mean vertical
+//!   fluid force must be its weight. The issue asks for 2%.
+//! - **Its natural period** against the hydrostatic estimate without added
+//!   inertia, `2π √(m/(ρ g B))` in heave and `2π √(I/(m g GM))` in roll with
+//!   `GM = KB + BM − KG`. Added mass (inertia) can only lengthen the period;
+//!   the ratio gives it: `m_a/m = (T/T0)² − 1`.
+
+use super::report::{Check, checks_table, fmt, table};
+use super::{Runner, Section, Tier, column, read_csv};
+use crate::case::{BodyCase, Case, Domain, Fill, Motion, Probe, SurfaceGauge, TimeCase};
+use anyhow::{Context, Result};
+use glam::DVec2;
+use sph_waves::bodies::{ForceLaw, Shape, Surface};
+use sph_waves::dispersion::wavenumber;
+use sph_waves::reflection::least_squares3;
+use sph_waves::sponge::{Side, SpongeLayer};
+use std::f64::consts::PI;
+
+const RHO: f64 = 1000.0;
+const G: f64 = 9.81;
+
+/// A floating body of the paper with its section and mass properties.
+struct Floater {
+    /// The bundled case and the body's name in it.
+    case: &'static str,
+    body: &'static str,
+    /// Rolls (about its centre of gravity) or heaves.
+    roll: bool,
+    /// Tank depth, m.
+    depth: f64,
+    /// Beam `B` and design draught `D`, m.
+    beam: f64,
+    draft: f64,
+    /// Mass, kg/m; roll inertia about G, kg m²/m; KG, m.
+    mass: f64,
+    inertia: f64,
+    kg: f64,
+    /// Particle spacing for the quick and the full tier, m.
+    dx: (f64, f64),
+}
+
+/// The three bodies, as their case files document them.
+const FLOATERS: [Floater; 3] = [
+    Floater {
+        case: "barge",
+        body: "barge",
+        roll: true,
+        // The flume is 0.9 m deep; the barge's roll waves (≈ 0.6 s, 0.55 m
+        // long) feel no bottom below about 0.3 m, so 0.5 m does.
+        depth: 0.5,
+        beam: 0.3,
+        draft: 0.05,
+        mass: 15.0,
+        inertia: 0.125,
+        kg: 0.05,
+        dx: (0.02, 0.01),
+    },
+    Floater {
+        case: "breakwater-a",
+        body: "breakwater",
+        roll: false,
+        depth: 0.3,
+        beam: 0.15,
+        draft: 0.1,
+        mass: 15.0,
+        inertia: 0.0,
+        kg: 0.0,
+        dx: (0.01, 0.006),
+    },
+    Floater {
+        case: "breakwater-b",
+        body: "breakwater",
+        roll: false,
+        depth: 0.3,
+        beam: 0.3,
+        draft: 0.084,
+        mass: 25.2,
+        inertia: 0.0,
+        kg: 0.0,
+        dx: (0.01, 0.006),
+    },
+];
+
+impl Floater {
+    /// `GM = KB + BM − KG` of a rectangular section, `KB = D/2`, `BM = B²/(12 D)`.
+    fn metacentric_height(&self) -> f64 {
+        0.5 * self.draft + self.beam * self.beam / (12.0 * self.draft) - self.kg
+    }
+
+    /// The natural period without added inertia, s.
+    fn dry_period(&self) -> f64 {
+        if self.roll {
+            2.0 * PI * (self.inertia / (self.mass * G * self.metacentric_height())).sqrt()
+        } else {
+            2.0 * PI * (self.mass / (RHO * G * self.beam)).sqrt()
+        }
+    }
+
+    /// The length of a wave of the body's own period (lengthened by a guessed
+    /// 20% of added inertia), which the tank's sponges are tuned for.
+    fn radiated_wavelength(&self) -> f64 {
+        let omega = 2.0 * PI / (1.2 * self.dry_period());
+        wavenumber(omega, self.depth, G).map_or(1.0, |k| 2.0 * PI / k)
+    }
+}
+
+/// The body of `floater`'s case alone in a still tank, kicked.
+fn tank(floater: &Floater, mut case: Case) -> Result<Case> {
+    let body = case
+        .bodies
+        .iter()
+        .find(|b| b.name == floater.body)
+        .cloned()
+        .with_context(|| format!("{}: no body `{}`", floater.case, floater.body))?;
+    let Shape::Box { min, max } = body.shape else {
+        anyhow::bail!("{}: body `{}` is not a box", floater.case, floater.body);
+    };
+    let (x_c, d) = (0.5 * (min.x + max.x), floater.depth);
+    let keel = d - floater.draft;
+    let lift = keel - min.y;
+    let sponge = floater.radiated_wavelength();
+    let gap = 0.3;
+    let half = 0.5 * floater.beam + gap + sponge;
+    let (left, right, top) = (x_c - half, x_c + half, d + 0.25);
+    let mut body = BodyCase {
+        shape: Shape::Box {
+            min: DVec2::new(min.x, min.y + lift),
+            max: DVec2::new(max.x, max.y + lift),
+        },
+        cog: body.cog.map(|c| c + DVec2::new(0.0, lift)),
+        ..body
+    };
+    // A kick worth a tenth of the draught in heave, or 2° in roll.
+    let omega_n = 2.0 * PI / floater.dry_period();
+    if floater.roll {
+        body.omega = 2f64.to_radians() * omega_n;
+    } else {
+        body.velocity = DVec2::new(0.0, -0.1 * floater.draft * omega_n);
+    }
+    case.name = format!("{}-decay", floater.case);
+    case.description = format!("{} alone in still water, free decay", floater.body);
+    case.domain = Domain {
+        min: DVec2::new(left - 0.1, -0.05),
+        max: DVec2::new(right + 0.1, top + 0.1),
+        ..case.domain
+    };
+    case.fill = vec![Fill {
+        min: DVec2::new(left, 0.0),
+        max: DVec2::new(right, d),
+    }];
+    case.bodies = vec![
+        BodyCase {
+            name: "tank".into(),
+            // Down the left wall, along the floor, up the right wall.
+            shape: Shape::Polyline {
+                points: vec![
+                    DVec2::new(left, top),
+                    DVec2::new(left, 0.0),
+                    DVec2::new(right, 0.0),
+                    DVec2::new(right, top),
+                ],
+            },
+            motion: Motion::Fixed,
+            force_law: ForceLaw::Unmodified,
+            mass: 0.0,
+            inertia: 0.0,
+            cog: None,
+            velocity: DVec2::ZERO,
+            omega: 0.0,
+            surface: Surface::SolidRight,
+            alpha: None,
+            layers: 1,
+        },
+        body,
+    ];
+    case.paddle = None;
+    // The case's own sponge settings, re-placed at both ends of the tank.
+    let template = case
+        .sponges
+        .first()
+        .copied()
+        .with_context(|| format!("{}: no sponge to copy", floater.case))?;
+    let layer = |side, end| SpongeLayer {
+        side,
+        end,
+        width: sponge,
+        wavelength: sponge,
+        ..template
+    };
+    case.sponges = vec![layer(Side::Left, left), layer(Side::Right, right)];
+    case.probes = vec![
+        Probe::Body {
+            body: floater.body.into(),
+        },
+        Probe::Surface(SurfaceGauge {
+            name: "level".into(),
+            x: x_c - 0.5 * floater.beam - 0.5 * gap,
+        }),
+    ];
+    case.time = TimeCase {
+        end: 8.0 * floater.dry_period(),
+        output_interval: 0.5,
+        probe_interval: Some(0.005),
+    };
+    Ok(case)
+}
+
+/// A damped oscillation `s(t) ≈ c + e^{−σt} (a cos ω_d t + b sin ω_d t)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedFit {
+    /// The damped angular frequency `ω_d`, rad/s.
+    pub omega_d: f64,
+    /// The decay rate `σ`, 1/s.
+    pub sigma: f64,
+    /// The level `c` it rings about.
+    pub offset: f64,
+    /// The initial amplitude `√(a² + b²)`.
+    pub amplitude: f64,
+}
+
+impl DampedFit {
+    /// The undamped natural period `2π/ω_n`, `ω_n = √(ω_d² + σ²)`: what the
+    /// hydrostatic estimate (plus added inertia) predicts.
+    pub fn natural_period(&self) -> f64 {
+        2.0 * PI / self.omega_d.hypot(self.sigma)
+    }
+
+    /// The damping ratio `ζ = σ/ω_n`.
+    pub fn damping_ratio(&self) -> f64 {
+        self.sigma / self.omega_d.hypot(self.sigma)
+    }
+}
+
+/// The least-squares damped oscillation of a record whose frequency is
+/// within a factor 2.5 of `omega_guess`: a grid search over `(ω_d, σ)`,
+/// each point a linear fit of `c, a, b`, then a finer grid about the best.
+pub fn fit_damped(t: &[f64], s: &[f64], omega_guess: f64) -> Option<DampedFit> {
+    let fit = |omega: f64, sigma: f64| {
+        least_squares3(t, s, |ti| {
+            let e = (-sigma * ti).exp();
+            [e * (omega * ti).cos(), e * (omega * ti).sin(), 1.0]
+        })
+    };
+    // The best (ω_d, σ, [a, b, c], residual) over a grid, starting from `best`.
+    type Best = Option<(f64, f64, [f64; 3], f64)>;
+    let search = |mut best: Best, omegas: Vec<f64>, sigmas: Vec<f64>| -> Best {
+        for &w in &omegas {
+            for &z in &sigmas {
+                if let Some((x, res)) = fit(w, z)
+                    && best.is_none_or(|b| res < b.3)
+                {
+                    best = Some((w, z, x, res));
+                }
+            }
+        }
+        best
+    };
+    let grid = |lo: f64, hi: f64, n: usize| -> Vec<f64> {
+        (0..=n)
+            .map(|k| lo + (hi - lo) * k as f64 / n as f64)
+            .collect()
+    };
+    let (w_lo, w_hi, z_hi) = (0.4 * omega_guess, 2.5 * omega_guess, omega_guess);
+    let (nw, nz) = (210, 50);
+    let best = search(None, grid(w_lo, w_hi, nw), grid(0.0, z_hi, nz));
+    let (w0, z0, _, _) = best?;
+    let (dw, dz) = ((w_hi - w_lo) / nw as f64, z_hi / nz as f64);
+    let best = search(
+        best,
+        grid(w0 - dw, w0 + dw, 40),
+        grid((z0 - dz).max(0.0), z0 + dz, 40),
+    );
+    let (omega_d, sigma, x, _) = best?;
+    Some(DampedFit {
+        omega_d,
+        sigma,
+        offset: x[2],
+        amplitude: x[0].hypot(x[1]),
+    })
+}
+
+/// The mean of `s` over the last `window` seconds of the record.
+pub fn tail_mean(t: &[f64], s: &[f64], window: f64) -> f64 {
+    let t_end = t.last().copied().unwrap_or(0.0);
+    let tail: Vec<f64> = t
+        .iter()
+        .zip(s)
+        .filter(|&(&tk, sk)| tk >= t_end - window && sk.is_finite())
+        .map(|(_, &sk)| sk)
+        .collect();
+    tail.iter().sum::<f64>() / tail.len() as f64
+}
+
+/// One run's figures.
+struct Figures {
+    label: String,
+    law: &'static str,
+    dx: f64,
+    /// Heave: draught below the measured still level over the design
+    /// draught. Roll (heave held): vertical fluid force over `ρ g B` times
+    /// the depth of the keel below the measured still level.
+    floats: f64,
+    /// The fitted free oscillation.
+    fit: Option<DampedFit>,
+}
+
+fn analyse(
+    floater: &Floater,
+    case: &Case,
+    dir: &std::path::Path,
+) -> Result<(f64, Option<DampedFit>)> {
+    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
+    let t = column(&h, &rows, "t")?;
+    let b = floater.body;
+    let t0 = floater.dry_period();
+    let window = 1.5 * t0;
+    let still = tail_mean(&t, &column(&h, &rows, "level")?, window);
+    let keel0 = case
+        .bodies
+        .iter()
+        .find_map(|c| match (&c.name, &c.shape) {
+            (n, Shape::Box { min, .. }) if n == b => Some(min.y),
+            _ => None,
+        })
+        .context("body outline")?;
+    // The ring-down is fitted over its first four dry periods.
+    let early = t.partition_point(|&tk| tk <= 4.0 * t0);
+    let omega0 = 2.0 * PI / t0;
+    if floater.roll {
+        let angle = column(&h, &rows, &format!("{b}.angle"))?;
+        let fy = column(&h, &rows, &format!("{b}.fy"))?;
+        let buoyancy = RHO * G * floater.beam * (still - keel0);
+        let fit = fit_damped(&t[..early], &angle[..early], omega0);
+        Ok((tail_mean(&t, &fy, window) / buoyancy, fit))
+    } else {
+        let y = column(&h, &rows, &format!("{b}.y"))?;
+        // The keel moves with the centre of gravity.
+        let keel = keel0 + tail_mean(&t, &y, window) - y[0];
+        let fit = fit_damped(&t[..early], &y[..early], omega0);
+        Ok(((still - keel) / floater.draft, fit))
+    }
+}
+
+/// Runs every body with both force laws and compares.
+pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
+    let mut results = Vec::new();
+    let mut checks = Vec::new();
+    for f in &FLOATERS {
+        let dx = match tier {
+            Tier::Quick => f.dx.0,
+            Tier::Full => f.dx.1,
+        };
+        for (law, force_law) in [
+            ("modified", ForceLaw::Modified { phi: 1.1 }),
+            ("unmodified", ForceLaw::Unmodified),
+        ] {
+            let mut case = tank(f, runner.case(f.case, dx, &[])?)?;
+            if let Some(b) = case.bodies.iter_mut().find(|b| b.name == f.body) {
+                b.force_law = force_law;
+            }
+            crate::case::build::check(&case)
+                .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
+            let label = format!("{}-decay-{law}-{dx}", f.case);
+            let (dir, _) = runner.run(&label, &case)?;
+            let (floats, fit) = analyse(f, &case, &dir)?;
+            let what = if f.roll {
+                "fluid force / buoyancy at the still level"
+            } else {
+                "draught / design draught"
+            };
+            checks.push(Check::within(
+                format!("{} ({law}): {what}", f.case),
+                floats,
+                (0.98, 1.02),
+                "the issue's 2%: a body at rest floats at its design draught",
+            ));
+            checks.push(Check::within(
+                format!("{} ({law}): natural period / dry estimate", f.case),
+                fit.map_or(f64::NAN, |x| x.natural_period()) / f.dry_period(),
+                (0.98, f64::INFINITY),
+                "added inertia only lengthens the period; 2% for the fit",
+            ));
+            results.push(Figures {
+                label: f.case.to_string(),
+                law,
+                dx,
+                floats,
+                fit,
+            });
+        }
+    }
+    let rows: Vec<Vec<String>> = results
+        .iter()
+        .zip(FLOATERS.iter().flat_map(|f| [f, f]))
+        .map(|(r, f)| {
+            let t0 = f.dry_period();
+            let tn = r.fit.map_or(f64::NAN, |x| x.natural_period());
+            vec![
+                r.label.clone(),
+                if f.roll { "roll" } else { "heave" }.into(),
+                r.law.into(),
+                format!("{}", r.dx),
+                fmt(r.floats),
+                fmt(tn),
+                fmt(r.fit.map_or(f64::NAN, |x| x.damping_ratio())),
+                fmt(t0),
+                fmt(tn / t0),
+                fmt((tn / t0).powi(2) - 1.0),
+            ]
+        })
+        .collect();
+    let mut md = String::from(
+        "### Floating bodies in still water (paper Sections 4.3–4.4)\n\n\
+         Each body of `cases/barge.ron`, `breakwater-a.ron` and `breakwater-b.ron` alone in a \
+         still tank with sponges at both ends, kicked (a heave velocity worth 10% of the draught, \
+         or a 2° roll) and left to ring down for 8 dry periods. *Floats*: in heave, the mean keel \
+         depth below the measured still level over the last 1.5 periods, over the design \
+         draught; for the barge, whose heave is held, the mean vertical fluid force over \
+         ρgB × (still level − keel). *T*, *ζ*: the undamped natural period 2π/√(ω_d² + σ²) and \
+         damping ratio of the least-squares damped oscillation over the first 4 dry periods. \
+         *T0*: the hydrostatic estimate without added inertia, 2π√(m/(ρgB)) in heave, \
+         2π√(I/(m g GM)) in roll with GM = KB + BM − KG. *m_a/m* = (T/T0)² − 1, the added mass \
+         (inertia) the period implies. The experiments (Jung 2004, Tolba 1998) are not available \
+         to us; these are the checks that have known answers.\n\n",
+    );
+    md += &table(
+        &[
+            "case",
+            "mode",
+            "force law",
+            "dx (m)",
+            "floats (ratio)",
+            "T (s)",
+            "ζ",
+            "T0 (s)",
+            "T/T0",
+            "m_a/m",
+        ],
+        &rows,
+    );
+    md += "\n";
+    md += &checks_table(&checks);
+    Ok(Section {
+        markdown: md,
+        checks,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn the_fit_reads_a_damped_oscillation() {
+        // s = 0.3 + 0.01 e^{−0.8 t} sin(2π t / 0.7 + 0.4), sampled every 5 ms.
+        let omega = 2.0 * PI / 0.7;
+        let t: Vec<f64> = (0..600).map(|k| k as f64 * 0.005).collect();
+        let s: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.3 + 0.01 * (-0.8 * t).exp() * (omega * t + 0.4).sin())
+            .collect();
+        // A guess 30% off still finds it.
+        let fit = fit_damped(&t, &s, 1.3 * omega).unwrap();
+        assert_relative_eq!(fit.omega_d, omega, max_relative = 2e-3);
+        assert_relative_eq!(fit.sigma, 0.8, max_relative = 2e-2);
+        assert_relative_eq!(fit.offset, 0.3, max_relative = 1e-4);
+        assert_relative_eq!(fit.amplitude, 0.01, max_relative = 2e-2);
+        assert_relative_eq!(
+            fit.natural_period(),
+            2.0 * PI / (omega * omega + 0.64).sqrt(),
+            max_relative = 2e-3
+        );
+    }
+
+    #[test]
+    fn tail_mean_averages_the_last_window() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(tail_mean(&t, &[9.0, 9.0, 1.0, 3.0], 1.0), 2.0);
+    }
+
+    #[test]
+    fn dry_periods_match_the_case_files() {
+        // The case headers: barge GM 0.125 m, roll 0.52 s; breakwaters
+        // 0.63 s and 0.58 s in heave.
+        assert_relative_eq!(FLOATERS[0].metacentric_height(), 0.125, epsilon = 1e-12);
+        assert!((FLOATERS[0].dry_period() - 0.52).abs() < 0.005);
+        assert!((FLOATERS[1].dry_period() - 0.63).abs() < 0.005);
+        assert!((FLOATERS[2].dry_period() - 0.58).abs() < 0.005);
+    }
+
+    #[test]
+    fn the_tank_holds_the_body_at_its_draught() {
+        let dir = crate::cases_dir();
+        for f in &FLOATERS {
+            let path = crate::case::find_case(f.case, &dir).unwrap();
+            let (c, _) = crate::case::load_case_file(&path).unwrap();
+            let t = tank(f, c).unwrap();
+            crate::case::build::check(&t).unwrap();
+            let body = t.bodies.iter().find(|b| b.name == f.body).unwrap();
+            let Shape::Box { min, .. } = body.shape else {
+                panic!("not a box")
+            };
+            assert_relative_eq!(t.fill[0].max.y - min.y, f.draft, epsilon = 1e-12);
+            assert!(t.paddle.is_none());
+            assert_eq!(t.sponges.len(), 2);
+        }
+    }
+}
