@@ -40,6 +40,8 @@ pub struct Solver {
     pub(crate) last_step: Option<TimeStep>,
     density_scratch: Vec<f64>,
     shift_scratch: Vec<DVec2>,
+    /// Positions were handed out mutably and may lie outside a periodic box.
+    unwrapped: bool,
 }
 
 impl Solver {
@@ -47,8 +49,9 @@ impl Solver {
     pub fn new(
         settings: FluidSettings,
         bbox: GridBox,
-        particles: Particles,
+        mut particles: Particles,
     ) -> Result<Self, FluidError> {
+        wrap_positions(&bbox, &mut particles);
         settings
             .validate()
             .map_err(|(field, reason)| FluidError::InvalidSetting { field, reason })?;
@@ -70,6 +73,7 @@ impl Solver {
             last_step: None,
             density_scratch: Vec::new(),
             shift_scratch: Vec::new(),
+            unwrapped: false,
         })
     }
 
@@ -78,6 +82,9 @@ impl Solver {
     /// On error the solver's state is that of the failed step and should not
     /// be continued; the caller keeps its last good output.
     pub fn step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
+        if std::mem::take(&mut self.unwrapped) {
+            wrap_positions(self.neighbours.bbox(), &mut self.particles);
+        }
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_sorted(coupling)?;
         }
@@ -305,6 +312,7 @@ impl Solver {
     /// field); the neighbour lists are rebuilt at the next step.
     pub fn particles_mut(&mut self) -> &mut Particles {
         self.neighbours.invalidate();
+        self.unwrapped = true;
         &mut self.particles
     }
 
@@ -368,5 +376,14 @@ impl Solver {
     /// The search box.
     pub fn bbox(&self) -> &GridBox {
         self.neighbours.bbox()
+    }
+}
+
+/// Wraps positions into the box along its periodic axes: the pair loop's
+/// minimum image assumes it (the steps keep them there).
+fn wrap_positions(bbox: &GridBox, particles: &mut Particles) {
+    let bbox = *bbox;
+    for p in &mut particles.pos {
+        *p = bbox.wrap(*p);
     }
 }

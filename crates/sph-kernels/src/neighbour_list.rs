@@ -144,11 +144,18 @@ fn collect_neighbours(
 ) {
     let sorted = grid.sorted_indices();
     for range in grid.stencil_ranges(pi).as_slice() {
-        for &j in &sorted[range.clone()] {
-            if j != i && bbox.min_image(pi - positions[j as usize]).length_squared() < r2_max {
-                found.push(j);
-            }
+        let candidates = &sorted[range.clone()];
+        // Branch-free append: every candidate is written to the next free
+        // slot, which only advances for a neighbour. A data-dependent branch
+        // here is mispredicted for about a third of the candidates.
+        let mut len = found.len();
+        found.resize(len + candidates.len(), 0);
+        for &j in candidates {
+            let d = bbox.min_image(pi - positions[j as usize]);
+            found[len] = j;
+            len += usize::from((j != i) & (d.length_squared() < r2_max));
         }
+        found.truncate(len);
     }
 }
 
