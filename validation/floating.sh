@@ -12,8 +12,10 @@ out="runs/validation-floating-$tier"
 status=0
 cargo run --release -q -p sph-cli -- validate --tier "$tier" --suite floating --out "$out" || status=$?
 test -f "$out/report.md" || exit "$status"
+mkdir -p "docs/validation/floating-$tier"
+cp "$out"/*.svg "docs/validation/floating-$tier/"
 body="$(mktemp)"
-tail -n +3 "$out/report.md" > "$body"
+tail -n +3 "$out/report.md" | sed -E "s#\]\(([a-z0-9_-]+\.svg)\)#](validation/floating-$tier/\1)#g" > "$body"
 validation/write-section "floating-$tier" "$tier" "validation/floating.sh $tier" "$body"
 rm -f "$body"
 exit "$status"

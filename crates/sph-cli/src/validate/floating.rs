@@ -16,6 +16,7 @@
 //!   `GM = KB + BM − KG`. Added mass (inertia) can only lengthen the period;
 //!   the ratio gives it: `m_a/m = (T/T0)² − 1`.
 
+use super::plot::{Axes, Series, line_plot};
 use super::report::{Check, checks_table, fmt, table};
 use super::{Runner, Section, Tier, column, read_csv};
 use crate::case::{BodyCase, Case, Domain, Fill, Motion, Probe, SurfaceGauge, TimeCase};
@@ -113,6 +114,10 @@ impl Floater {
         let omega = 2.0 * PI / (1.2 * self.dry_period());
         wavenumber(omega, self.depth, G).map_or(1.0, |k| 2.0 * PI / k)
     }
+}
+
+fn mode(f: &Floater) -> &'static str {
+    if f.roll { "roll" } else { "heave" }
 }
 
 /// The body of `floater`'s case alone in a still tank, kicked.
@@ -315,11 +320,11 @@ struct Figures {
     fit: Option<DampedFit>,
 }
 
-fn analyse(
-    floater: &Floater,
-    case: &Case,
-    dir: &std::path::Path,
-) -> Result<(f64, Option<DampedFit>)> {
+/// A run's still-water ratio, fitted oscillation, and its motion for the
+/// plot: heave in mm from the start, or roll in degrees.
+type Analysis = (f64, Option<DampedFit>, Vec<(f64, f64)>);
+
+fn analyse(floater: &Floater, case: &Case, dir: &std::path::Path) -> Result<Analysis> {
     let (h, rows) = read_csv(&dir.join("probes.csv"))?;
     let t = column(&h, &rows, "t")?;
     let b = floater.body;
@@ -342,13 +347,23 @@ fn analyse(
         let fy = column(&h, &rows, &format!("{b}.fy"))?;
         let buoyancy = RHO * G * floater.beam * (still - keel0);
         let fit = fit_damped(&t[..early], &angle[..early], omega0);
-        Ok((tail_mean(&t, &fy, window) / buoyancy, fit))
+        let motion = t
+            .iter()
+            .zip(&angle)
+            .map(|(&t, a)| (t, a.to_degrees()))
+            .collect();
+        Ok((tail_mean(&t, &fy, window) / buoyancy, fit, motion))
     } else {
         let y = column(&h, &rows, &format!("{b}.y"))?;
         // The keel moves with the centre of gravity.
         let keel = keel0 + tail_mean(&t, &y, window) - y[0];
         let fit = fit_damped(&t[..early], &y[..early], omega0);
-        Ok(((still - keel) / floater.draft, fit))
+        let motion = t
+            .iter()
+            .zip(&y)
+            .map(|(&t, yk)| (t, 1e3 * (yk - y[0])))
+            .collect();
+        Ok(((still - keel) / floater.draft, fit, motion))
     }
 }
 
@@ -356,7 +371,9 @@ fn analyse(
 pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let mut results = Vec::new();
     let mut checks = Vec::new();
+    let mut plots = String::new();
     for f in &FLOATERS {
+        let mut series = Vec::new();
         let dx = match tier {
             Tier::Quick => f.dx.0,
             Tier::Full => f.dx.1,
@@ -373,7 +390,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
             let label = format!("{}-decay-{law}-{dx}", f.case);
             let (dir, _) = runner.run(&label, &case)?;
-            let (floats, fit) = analyse(f, &case, &dir)?;
+            let (floats, fit, motion) = analyse(f, &case, &dir)?;
+            series.push(Series::line(law, motion));
             let what = if f.roll {
                 "fluid force / buoyancy at the still level"
             } else {
@@ -399,6 +417,18 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 fit,
             });
         }
+        let file = format!("floating_{}.svg", f.case);
+        let title = format!("{}: free {} in still water", f.case, mode(f));
+        line_plot(
+            &runner.out.join(&file),
+            &Axes {
+                title: &title,
+                x: "t (s)",
+                y: if f.roll { "roll (deg)" } else { "heave (mm)" },
+            },
+            &series,
+        )?;
+        plots += &format!("![{title}]({file}) ");
     }
     let rows: Vec<Vec<String>> = results
         .iter()
@@ -408,7 +438,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             let tn = r.fit.map_or(f64::NAN, |x| x.natural_period());
             vec![
                 r.label.clone(),
-                if f.roll { "roll" } else { "heave" }.into(),
+                mode(f).into(),
                 r.law.into(),
                 format!("{}", r.dx),
                 fmt(r.floats),
@@ -450,6 +480,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         &rows,
     );
     md += "\n";
+    md += plots.trim_end();
+    md += "\n\n";
     md += &checks_table(&checks);
     Ok(Section {
         markdown: md,
