@@ -1,5 +1,7 @@
 //! The Tait equation of state, the paper's Eq. 9.
 
+use crate::artificial_pressure::integer_power;
+
 /// The Tait equation of state (Monaghan 1994), Eq. 9:
 /// `p = (c0² ρ0/γ) [(ρ/ρ0)^γ − 1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,8 +11,8 @@ pub struct Tait {
     /// `B = c0² ρ0 / γ`.
     b: f64,
     gamma: f64,
-    /// `γ` when it is a small integer (7 for water), to use `powi`.
-    gamma_int: Option<i32>,
+    /// `γ` when it is a small integer (7 for water), for repeated squaring.
+    gamma_int: Option<u32>,
 }
 
 impl Tait {
@@ -18,7 +20,7 @@ impl Tait {
     /// and exponent `gamma`.
     pub fn new(rho0: f64, c0: f64, gamma: f64) -> Self {
         let gamma_int =
-            (gamma.fract() == 0.0 && (1.0..=16.0).contains(&gamma)).then_some(gamma as i32);
+            (gamma.fract() == 0.0 && (1.0..=16.0).contains(&gamma)).then_some(gamma as u32);
         Self {
             rho0,
             inv_rho0: 1.0 / rho0,
@@ -33,7 +35,8 @@ impl Tait {
     pub fn pressure(&self, rho: f64) -> f64 {
         let ratio = rho * self.inv_rho0;
         let pow = match self.gamma_int {
-            Some(g) => ratio.powi(g),
+            // Bit for bit `powi`, without its library call per particle.
+            Some(g) => integer_power(ratio, g),
             None => ratio.powf(self.gamma),
         };
         self.b * (pow - 1.0)
