@@ -213,12 +213,18 @@ where
     let cli = Cli::try_parse_from(args)?;
     match cli.command {
         Command::List => {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
             for name in case::known_cases(&cases_dir()) {
                 let path = cases_dir().join(format!("{name}.ron"));
                 let about = case::load_case_file(&path)
                     .map(|(c, _)| c.description)
                     .unwrap_or_else(|e| format!("(invalid: {e})"));
-                println!("{name:<14} {about}");
+                match writeln!(out, "{name:<14} {about}") {
+                    // `sph-cli list | head` closes the pipe early: not an error.
+                    Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+                    r => r?,
+                }
             }
             Ok(())
         }
