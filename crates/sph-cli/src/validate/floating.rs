@@ -65,7 +65,8 @@ const FLOATERS: [Floater; 3] = [
         mass: 15.0,
         inertia: 0.125,
         kg: 0.05,
-        dx: (0.02, 0.01),
+        // 0.02 m would give the draught only 2.5 spacings, too few to roll.
+        dx: (0.0125, 0.01),
     },
     Floater {
         case: "breakwater-a",
