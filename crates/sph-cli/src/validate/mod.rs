@@ -8,6 +8,7 @@
 //! identical case is reused, so a report can be rebuilt without rerunning.
 
 pub mod cavity;
+pub mod decay;
 pub mod floating;
 pub mod plot;
 pub mod report;
