@@ -121,8 +121,9 @@ fn mode(f: &Floater) -> &'static str {
     if f.roll { "roll" } else { "heave" }
 }
 
-/// The body of `floater`'s case alone in a still tank, kicked.
-fn tank(floater: &Floater, mut case: Case) -> Result<Case> {
+/// The body of `floater`'s case alone in a still tank, kicked, with the
+/// force law `force_law`. Its keel is at `depth − draft`.
+fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> {
     let body = case
         .bodies
         .iter()
@@ -145,6 +146,7 @@ fn tank(floater: &Floater, mut case: Case) -> Result<Case> {
             max: DVec2::new(max.x, max.y + lift),
         },
         cog: body.cog.map(|c| c + DVec2::new(0.0, lift)),
+        force_law,
         ..body
     };
     // A kick worth a tenth of the draught in heave, or 2° in roll.
@@ -233,27 +235,24 @@ struct Figures {
     floats: f64,
     /// The fitted free oscillation.
     fit: Option<DampedFit>,
+    /// `roll` or `heave`, and the dry period, s.
+    mode: &'static str,
+    t0: f64,
 }
 
 /// A run's still-water ratio, fitted oscillation, and its motion for the
 /// plot: heave in mm from the start, or roll in degrees.
 type Analysis = (f64, Option<DampedFit>, Vec<(f64, f64)>);
 
-fn analyse(floater: &Floater, case: &Case, dir: &std::path::Path) -> Result<Analysis> {
+fn analyse(floater: &Floater, dir: &std::path::Path) -> Result<Analysis> {
     let (h, rows) = read_csv(&dir.join("probes.csv"))?;
     let t = column(&h, &rows, "t")?;
     let b = floater.body;
     let t0 = floater.dry_period();
     let window = 1.5 * t0;
     let still = tail_mean(&t, &column(&h, &rows, "level")?, window);
-    let keel0 = case
-        .bodies
-        .iter()
-        .find_map(|c| match (&c.name, &c.shape) {
-            (n, Shape::Box { min, .. }) if n == b => Some(min.y),
-            _ => None,
-        })
-        .context("body outline")?;
+    // Where `tank` put the keel.
+    let keel0 = floater.depth - floater.draft;
     // The ring-down is fitted over its first four dry periods.
     let early = t.partition_point(|&tk| tk <= 4.0 * t0);
     let omega0 = 2.0 * PI / t0;
@@ -297,15 +296,12 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             ("modified", ForceLaw::Modified { phi: 1.1 }),
             ("unmodified", ForceLaw::Unmodified),
         ] {
-            let mut case = tank(f, runner.case(f.case, dx, &[])?)?;
-            if let Some(b) = case.bodies.iter_mut().find(|b| b.name == f.body) {
-                b.force_law = force_law;
-            }
+            let case = tank(f, runner.case(f.case, dx, &[])?, force_law)?;
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
             let label = format!("{}-decay-{law}-{dx}", f.case);
             let (dir, _) = runner.run(&label, &case)?;
-            let (floats, fit, motion) = analyse(f, &case, &dir)?;
+            let (floats, fit, motion) = analyse(f, &dir)?;
             series.push(Series::line(law, motion));
             let what = if f.roll {
                 "fluid force / buoyancy at the still level"
@@ -330,6 +326,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 dx,
                 floats,
                 fit,
+                mode: mode(f),
+                t0: f.dry_period(),
             });
         }
         let file = format!("floating_{}.svg", f.case);
@@ -347,13 +345,12 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     }
     let rows: Vec<Vec<String>> = results
         .iter()
-        .zip(FLOATERS.iter().flat_map(|f| [f, f]))
-        .map(|(r, f)| {
-            let t0 = f.dry_period();
+        .map(|r| {
+            let t0 = r.t0;
             let tn = r.fit.map_or(f64::NAN, |x| x.natural_period());
             vec![
                 r.label.clone(),
-                mode(f).into(),
+                r.mode.into(),
                 r.law.into(),
                 format!("{}", r.dx),
                 fmt(r.floats),
@@ -425,13 +422,16 @@ mod tests {
         for f in &FLOATERS {
             let path = crate::case::find_case(f.case, &dir).unwrap();
             let (c, _) = crate::case::load_case_file(&path).unwrap();
-            let t = tank(f, c).unwrap();
+            let t = tank(f, c, ForceLaw::Unmodified).unwrap();
             crate::case::build::check(&t).unwrap();
             let body = t.bodies.iter().find(|b| b.name == f.body).unwrap();
             let Shape::Box { min, .. } = body.shape else {
                 panic!("not a box")
             };
             assert_relative_eq!(t.fill[0].max.y - min.y, f.draft, epsilon = 1e-12);
+            // `analyse` reads the keel from here.
+            assert_relative_eq!(min.y, f.depth - f.draft, epsilon = 1e-12);
+            assert_eq!(body.force_law, ForceLaw::Unmodified);
             assert!(t.paddle.is_none());
             assert_eq!(t.sponges.len(), 2);
         }
