@@ -83,18 +83,19 @@ impl Solver {
     }
 
     fn choose_time_step(&self, coupling: &dyn Coupling) -> TimeStep {
-        let max_speed2 = self
+        // One pass for both maxima, in whole chunks per task.
+        const CHUNK: usize = 4096;
+        let (max_speed2, max_accel2) = self
             .particles
             .vel
-            .par_iter()
-            .map(|v| v.length_squared())
-            .reduce(|| 0.0, f64::max);
-        let max_accel2 = self
-            .rates
-            .dvel
-            .par_iter()
-            .map(|a| a.length_squared())
-            .reduce(|| 0.0, f64::max);
+            .par_chunks(CHUNK)
+            .zip(self.rates.dvel.par_chunks(CHUNK))
+            .map(|(v, a)| {
+                v.iter().zip(a).fold((0.0f64, 0.0f64), |(sv, sa), (v, a)| {
+                    (sv.max(v.length_squared()), sa.max(a.length_squared()))
+                })
+            })
+            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
         let s = &self.settings;
         stable_time_step(
             &s.time_step,

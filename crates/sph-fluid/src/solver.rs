@@ -139,7 +139,8 @@ impl Solver {
         coupling: &mut dyn Coupling,
         ode_rates: &mut [f64],
     ) -> Result<(), FluidError> {
-        if !self.neighbours.is_valid(&self.particles.pos) {
+        // Stage 0 evaluates the positions `step` has just checked.
+        if stage > 0 && !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
         self.pressure

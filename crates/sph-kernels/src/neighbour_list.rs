@@ -193,12 +193,20 @@ impl SkinTracker {
         if positions.len() != self.reference.len() {
             return f64::INFINITY;
         }
+        // Whole chunks per task and a plain loop inside: this runs at every
+        // stage, and a per-element reduction cost more than the loop itself.
+        const CHUNK: usize = 4096;
         positions
-            .par_iter()
-            .zip(self.reference.par_iter())
-            .map(|(&p, &q)| {
-                let d2 = bbox.min_image(p - q).length_squared();
-                if d2.is_nan() { f64::INFINITY } else { d2 }
+            .par_chunks(CHUNK)
+            .zip(self.reference.par_chunks(CHUNK))
+            .map(|(p, q)| {
+                let (mut max, mut nan) = (0.0f64, false);
+                for (&p, &q) in p.iter().zip(q) {
+                    let d2 = bbox.min_image(p - q).length_squared();
+                    nan |= d2.is_nan();
+                    max = if d2 > max { d2 } else { max };
+                }
+                if nan { f64::INFINITY } else { max }
             })
             .reduce(|| 0.0, f64::max)
             .sqrt()
