@@ -3,14 +3,17 @@
 
 use crate::boundary::{BoundaryParticles, rotate};
 use crate::force_law::{BoundaryForce, Modified, SolidFluidPair, Unmodified};
+use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
 use rayon::prelude::*;
+use sph_fluid::continuity::continuity_pair;
 use sph_fluid::kernels::{
     CubicSpline, Kernel, KernelKind, Permutation, WendlandC2, WendlandQuintic1D,
 };
+use sph_fluid::momentum::pressure_pair;
 use sph_fluid::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
-use sph_fluid::{Coupling, FluidRates, FluidSettings, HookError, Stage, Viscosity};
+use sph_fluid::{Coupling, FluidRates, FluidSettings, HookError, Stage, Tait, Viscosity};
 
 /// How to build one wall or body.
 #[derive(Debug, Clone)]
@@ -134,12 +137,46 @@ fn layer_points(spec: &BodySpec, closed: bool, dx: f64, ds: f64) -> Result<Vec<D
     Ok(points)
 }
 
-/// Per-solid-particle result of one evaluation: its force from the fluid and
-/// the accelerations it gives its fluid neighbours.
-#[derive(Debug, Default)]
-struct SolidContribution {
-    force: DVec2,
-    on_fluid: Vec<(u32, DVec2)>,
+/// Solid particles per [`SolidChunk`]: enough work per task for the threads,
+/// few enough that the chunks spread over them.
+const CHUNK: usize = 128;
+
+/// One chunk of one body's solid particles and what an evaluation gives it:
+/// each particle's force from the fluid, and the accelerations the chunk
+/// gives its fluid neighbours, in particle order. The buffers are kept from
+/// stage to stage, so a step allocates nothing once they have grown.
+#[derive(Debug, Clone, Default)]
+struct SolidChunk {
+    /// Index of the body in [`Bodies::bodies`].
+    body: usize,
+    /// The chunk's solid particles.
+    range: std::ops::Range<usize>,
+    /// Force on each of them, `range.len()` entries.
+    forces: Vec<DVec2>,
+    /// `(fluid index, acceleration, density rate)` triples.
+    on_fluid: Vec<(u32, DVec2, f64)>,
+    /// One wall particle's fluid neighbours `(i, r_bi, |r_bi|, dW/dr)`,
+    /// kept between the two passes of the `Pressure` law.
+    scratch: Vec<(u32, DVec2, f64, f64)>,
+}
+
+/// Every body's particle ranges cut into [`SolidChunk`]s.
+fn chunks_of(bodies: &[RigidBody]) -> Vec<SolidChunk> {
+    let mut chunks = Vec::new();
+    for (k, body) in bodies.iter().enumerate() {
+        let r = body.particles.clone();
+        let mut start = r.start;
+        while start < r.end {
+            let end = (start + CHUNK).min(r.end);
+            chunks.push(SolidChunk {
+                body: k,
+                range: start..end,
+                ..SolidChunk::default()
+            });
+            start = end;
+        }
+    }
+    chunks
 }
 
 /// Every wall and body of a case, coupled to the fluid.
@@ -154,6 +191,8 @@ pub struct Bodies {
     /// The fluid's total accelerations at the last evaluation: the paper's
     /// `a_i` in Eq. 17 (see `docs/bodies.md`).
     last_accel: Vec<DVec2>,
+    /// The solid particles in chunks, with their per-stage buffers.
+    chunks: Vec<SolidChunk>,
 }
 
 impl Bodies {
@@ -193,6 +232,27 @@ impl Bodies {
                     body: spec.name,
                     reason: format!("alpha must be finite and positive, got {alpha}"),
                 });
+            }
+            if spec.force_law == ForceLaw::Pressure {
+                if spec.dof.is_dynamic() {
+                    return Err(BodyError::InvalidBody {
+                        body: spec.name,
+                        reason: "the Pressure force law is for walls that do not accelerate \
+                                 (fixed, prescribed or sliding); a moving body needs Unmodified \
+                                 or Modified"
+                            .into(),
+                    });
+                }
+                if spec.layers < 3 {
+                    return Err(BodyError::InvalidBody {
+                        body: spec.name,
+                        reason: format!(
+                            "the Pressure force law needs layers ≥ 3 (its dummy particles must \
+                             fill the kernel's support, 2h = 2.66 dx at h = 1.33 dx), got {}",
+                            spec.layers
+                        ),
+                    });
+                }
             }
             alphas.push(spec.alpha.unwrap_or(settings.alpha));
             if spec.dof.is_dynamic() && !(spec.mass.is_finite() && spec.mass > 0.0) {
@@ -254,6 +314,7 @@ impl Bodies {
                 start..particles.len(),
             ));
         }
+        let chunks = chunks_of(&bodies);
         let mut this = Self {
             settings,
             bodies,
@@ -261,6 +322,7 @@ impl Bodies {
             particles,
             gravity: fluid.gravity,
             last_accel: Vec::new(),
+            chunks,
         };
         this.place_prescribed(0.0);
         this.place_particles();
@@ -346,45 +408,50 @@ impl Bodies {
         kernel: K,
         stage: &Stage<'_>,
         a_fluid: &[DVec2],
-    ) -> Vec<SolidContribution> {
+        chunks: &mut [SolidChunk],
+    ) {
         let (s, h) = (stage.settings, kernel.h());
         match s.viscosity {
-            Viscosity::LoShao { eta_over_h } => {
-                self.interact(kernel, LoShao::new(s.nu, eta_over_h, h), stage, a_fluid)
-            }
+            Viscosity::LoShao { eta_over_h } => self.interact(
+                kernel,
+                LoShao::new(s.nu, eta_over_h, h),
+                stage,
+                a_fluid,
+                chunks,
+            ),
             Viscosity::Artificial { alpha } => self.interact(
                 kernel,
                 ArtificialViscosity::new(alpha, s.c0, h),
                 stage,
                 a_fluid,
+                chunks,
             ),
         }
     }
 
-    /// The solid–fluid interactions of every boundary particle, body by
-    /// body: each body's force law is dispatched once, and its particles are
-    /// evaluated in parallel.
+    /// The solid–fluid interactions of every boundary particle, chunk by
+    /// chunk in parallel; each chunk dispatches its body's force law once.
     fn interact<K: Kernel, V: ViscousTerm>(
         &self,
         kernel: K,
         visc: V,
         stage: &Stage<'_>,
         a_fluid: &[DVec2],
-    ) -> Vec<SolidContribution> {
+        chunks: &mut [SolidChunk],
+    ) {
         let (beta, dx, g) = (self.settings.beta, stage.settings.dx, self.gravity);
-        let mut out = Vec::with_capacity(self.particles.len());
-        for (body, &alpha) in self.bodies.iter().zip(&self.alphas) {
-            let range = body.particles.clone();
-            let part = match body.force_law {
-                ForceLaw::Unmodified => self.interact_range(
+        chunks.par_iter_mut().for_each(|chunk| {
+            let alpha = self.alphas[chunk.body];
+            match self.bodies[chunk.body].force_law {
+                ForceLaw::Unmodified => self.interact_chunk(
                     kernel,
                     visc,
                     Unmodified { alpha, beta, dx },
-                    range,
+                    chunk,
                     stage,
                     a_fluid,
                 ),
-                ForceLaw::Modified { phi } => self.interact_range(
+                ForceLaw::Modified { phi } => self.interact_chunk(
                     kernel,
                     visc,
                     Modified {
@@ -394,14 +461,83 @@ impl Bodies {
                         dx,
                         body_force: g,
                     },
-                    range,
+                    chunk,
                     stage,
                     a_fluid,
                 ),
-            };
-            out.extend(part);
+                ForceLaw::Pressure => self.pressure_chunk(kernel, visc, chunk, stage),
+            }
+        });
+    }
+
+    /// The `Pressure` law for the wall particles of `chunk`: each one's
+    /// pressure extrapolated from its fluid neighbours (Adami et al. 2012,
+    /// Eq. 27), then its share of their Eq. 3 and Eq. 4 as a neighbour with
+    /// that pressure, and the reaction on the wall.
+    fn pressure_chunk<K: Kernel, V: ViscousTerm>(
+        &self,
+        kernel: K,
+        visc: V,
+        chunk: &mut SolidChunk,
+        stage: &Stage<'_>,
+    ) {
+        let fluid = stage.particles;
+        let s = stage.settings;
+        let support = kernel.support_radius();
+        let tait = Tait::new(s.rho0, s.c0, s.gamma);
+        let p_bg = s.background_pressure;
+        let sp = &self.particles;
+        // Eq. 27's g − a_w, with the translation of a prescribed wall (its
+        // rotation, if any, is left out).
+        let body_force = self.gravity - self.bodies[chunk.body].wall_acceleration(stage.time);
+        chunk.forces.clear();
+        chunk.on_fluid.clear();
+        for b in chunk.range.clone() {
+            let (x_b, u_b) = (sp.pos[b], sp.vel[b]);
+            let mut sums = PressureSums::default();
+            let near = &mut chunk.scratch;
+            near.clear();
+            stage
+                .grid
+                .for_each_within(&fluid.pos, x_b, support, |i, r_bi, r| {
+                    let (w, dw) = kernel.value_and_derivative(r);
+                    sums.add(stage.pressure[i], fluid.rho[i], r_bi, w);
+                    near.push((i as u32, r_bi, r, dw));
+                });
+            let p_b = sums.pressure(body_force);
+            let rho_b = tait.density(p_b);
+            // The wall particle stands for its area dx·dx/β of water at ρ_b.
+            let m_b = rho_b * sp.mass[b] / s.rho0;
+            let p_rho2_b = (p_b + p_bg) / (rho_b * rho_b);
+            let mut force = DVec2::ZERO;
+            for &(i, r_bi, r, dw) in near.iter() {
+                let i = i as usize;
+                let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
+                // ∇_i W_ib with r_ib = −r_bi.
+                let grad_w = if r > 0.0 {
+                    -r_bi * (dw / r)
+                } else {
+                    DVec2::ZERO
+                };
+                let p_rho2_i = (stage.pressure[i] + p_bg) / (rho_i * rho_i);
+                let u_ib = fluid.vel[i] - u_b;
+                let a_i = pressure_pair(m_b, p_rho2_i, p_rho2_b, 0.0, grad_w)
+                    + visc.pair(&ViscousPair {
+                        m_j: m_b,
+                        rho_i,
+                        rho_j: rho_b,
+                        r_ij: -r_bi,
+                        r2: r * r,
+                        u_ij: u_ib,
+                        grad_w,
+                    });
+                force -= m_i * a_i;
+                chunk
+                    .on_fluid
+                    .push((i as u32, a_i, continuity_pair(m_b, u_ib, grad_w)));
+            }
+            chunk.forces.push(force);
         }
-        out
     }
 
     /// Each solid particle's share of its fluid neighbours' concentration
@@ -433,64 +569,65 @@ impl Bodies {
             .collect()
     }
 
-    /// Eq. 13's per-particle sums for the solid particles in `range`.
-    fn interact_range<K: Kernel, V: ViscousTerm, L: BoundaryForce>(
+    /// Eq. 13's per-particle sums for the solid particles of `chunk`, into
+    /// its buffers.
+    fn interact_chunk<K: Kernel, V: ViscousTerm, L: BoundaryForce>(
         &self,
         kernel: K,
         visc: V,
         law: L,
-        range: std::ops::Range<usize>,
+        chunk: &mut SolidChunk,
         stage: &Stage<'_>,
         a_fluid: &[DVec2],
-    ) -> Vec<SolidContribution> {
+    ) {
         let fluid = stage.particles;
         let k1d = WendlandQuintic1D::new(kernel.h());
         let support = kernel.support_radius();
         let rho0 = stage.settings.rho0;
         let sp = &self.particles;
-        range
-            .into_par_iter()
-            .with_min_len(64)
-            .map(|b| {
-                let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
-                let mut out = SolidContribution::default();
-                stage
-                    .grid
-                    .for_each_within(&fluid.pos, x_b, support, |i, r_bi, r| {
-                        let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
-                        let (w, dw) = kernel.value_and_derivative(r);
-                        let pair = SolidFluidPair {
-                            r_bi,
-                            r,
-                            k: k1d.value(r),
-                            w,
-                            m_i,
-                            rho_i,
-                            m_b,
-                            a_i: a_fluid[i],
-                        };
-                        let f_bi = law.solid_acceleration(&pair);
-                        // ∇_i W_ib with r_ib = −r_bi; the wall's own velocity (no-slip).
-                        let grad_w = if r > 0.0 {
-                            -r_bi * (dw / r)
-                        } else {
-                            DVec2::ZERO
-                        };
-                        let viscous = visc.pair(&ViscousPair {
-                            m_j: m_b,
-                            rho_i,
-                            rho_j: rho0,
-                            r_ij: -r_bi,
-                            r2: r * r,
-                            u_ij: fluid.vel[i] - u_b,
-                            grad_w,
-                        });
-                        out.force += m_b * f_bi - m_i * viscous;
-                        out.on_fluid.push((i as u32, -(m_b / m_i) * f_bi + viscous));
+        chunk.forces.clear();
+        chunk.on_fluid.clear();
+        for b in chunk.range.clone() {
+            let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
+            let mut force = DVec2::ZERO;
+            stage
+                .grid
+                .for_each_within(&fluid.pos, x_b, support, |i, r_bi, r| {
+                    let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
+                    let (w, dw) = kernel.value_and_derivative(r);
+                    let pair = SolidFluidPair {
+                        r_bi,
+                        r,
+                        k: k1d.value(r),
+                        w,
+                        m_i,
+                        rho_i,
+                        m_b,
+                        a_i: a_fluid[i],
+                    };
+                    let f_bi = law.solid_acceleration(&pair);
+                    // ∇_i W_ib with r_ib = −r_bi; the wall's own velocity (no-slip).
+                    let grad_w = if r > 0.0 {
+                        -r_bi * (dw / r)
+                    } else {
+                        DVec2::ZERO
+                    };
+                    let viscous = visc.pair(&ViscousPair {
+                        m_j: m_b,
+                        rho_i,
+                        rho_j: rho0,
+                        r_ij: -r_bi,
+                        r2: r * r,
+                        u_ij: fluid.vel[i] - u_b,
+                        grad_w,
                     });
-                out
-            })
-            .collect()
+                    force += m_b * f_bi - m_i * viscous;
+                    chunk
+                        .on_fluid
+                        .push((i as u32, -(m_b / m_i) * f_bi + viscous, 0.0));
+                });
+            chunk.forces.push(force);
+        }
     }
 }
 
@@ -544,23 +681,32 @@ impl Coupling for Bodies {
         let a_fluid = std::mem::take(&mut self.last_accel);
         let s = stage.settings;
         let h = s.h();
-        let contributions = match s.kernel {
-            KernelKind::CubicSpline => self.with_viscosity(CubicSpline::new(h), stage, &a_fluid),
-            KernelKind::WendlandC2 => self.with_viscosity(WendlandC2::new(h), stage, &a_fluid),
-        };
-        // Scatter to the fluid and reduce per body, both in a fixed order.
-        for c in &contributions {
-            for &(i, a) in &c.on_fluid {
-                rates.dvel[i as usize] += a;
+        let mut chunks = std::mem::take(&mut self.chunks);
+        match s.kernel {
+            KernelKind::CubicSpline => {
+                self.with_viscosity(CubicSpline::new(h), stage, &a_fluid, &mut chunks)
+            }
+            KernelKind::WendlandC2 => {
+                self.with_viscosity(WendlandC2::new(h), stage, &a_fluid, &mut chunks)
             }
         }
-        for body in &mut self.bodies {
-            let (mut force, mut torque) = (DVec2::ZERO, 0.0);
-            for b in body.particles.clone() {
-                let f = contributions[b].force;
-                force += f;
-                torque += (self.particles.pos[b] - body.state.cog).perp_dot(f);
+        // Scatter to the fluid and reduce per body, both in a fixed order
+        // (chunks are in particle order), so the threads do not change the sums.
+        let mut loads = vec![(DVec2::ZERO, 0.0); self.bodies.len()];
+        for c in &chunks {
+            for &(i, a, d) in &c.on_fluid {
+                rates.dvel[i as usize] += a;
+                rates.drho[i as usize] += d;
             }
+            let cog = self.bodies[c.body].state.cog;
+            let (force, torque) = &mut loads[c.body];
+            for (b, &f) in c.range.clone().zip(&c.forces) {
+                *force += f;
+                *torque += (self.particles.pos[b] - cog).perp_dot(f);
+            }
+        }
+        self.chunks = chunks;
+        for (body, (force, torque)) in self.bodies.iter_mut().zip(loads) {
             body.record_stage_load(stage.index, force, torque);
         }
         for (body, dy) in self

@@ -123,6 +123,22 @@ pub struct RigidBody {
 const STAGE_WEIGHTS: [f64; 4] = [1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0];
 
 impl RigidBody {
+    /// The acceleration of a prescribed body's centre of gravity at `t`, by
+    /// a central difference of its velocity; zero for fixed and sliding
+    /// walls (and, as a wall, for bodies the fluid moves).
+    pub fn wall_acceleration(&self, t: f64) -> DVec2 {
+        match &self.dof {
+            Dof::Prescribed(motion) => {
+                let e = 1e-6;
+                (motion.state(t + e, self.cog0).vel - motion.state(t - e, self.cog0).vel)
+                    / (2.0 * e)
+            }
+            _ => DVec2::ZERO,
+        }
+    }
+}
+
+impl RigidBody {
     /// A body at rest in `state` owning `particles`.
     pub(crate) fn new(
         name: String,

@@ -20,6 +20,12 @@ pub enum ForceLaw {
         /// `φ ≥ 1` (1.10 in all the paper's cases).
         phi: f64,
     },
+    /// Not the paper's: dummy particles that carry a pressure extrapolated
+    /// from the fluid (Adami et al. 2012, [`crate::wall_pressure`]) and take
+    /// part in the fluid's Eq. 3 and Eq. 4; no repulsion. For walls that do
+    /// not accelerate (fixed or prescribed), with `layers ≥ 3` so that the
+    /// dummy particles fill the kernel's support.
+    Pressure,
 }
 
 impl Default for ForceLaw {

@@ -8,6 +8,7 @@
 //! | Monaghan–Kajtar repulsion, Eq. 14 | [`force_law::repulsion_eq14`] |
 //! | 1D Wendland quintic, Eq. 15 | [`sph_fluid::kernels::WendlandQuintic1D`] |
 //! | modified force, Eq. 17–18 | [`force_law::Modified`], [`force_law::inertial_term_eq17`] |
+//! | walls with the fluid's pressure (Adami et al. 2012, not the paper's) | [`wall_pressure`] |
 //! | the force-law trait | [`force_law::BoundaryForce`] ([`force_law::Unmodified`], [`force_law::Modified`]) |
 //! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
 //! | rigid-body motion, Eq. 11–12 | [`RigidBody::accelerations`] |
@@ -26,6 +27,7 @@ pub mod gauge;
 mod geometry;
 pub mod scenes;
 mod settings;
+pub mod wall_pressure;
 pub mod wedge_entry;
 
 pub use bodies::{Bodies, BodySpec, Surface};

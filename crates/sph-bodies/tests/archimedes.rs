@@ -110,6 +110,7 @@ fn floating_box_settles_at_the_archimedes_draft() {
         let tolerance = match law {
             ForceLaw::Unmodified => 0.03,
             ForceLaw::Modified { .. } => 0.10,
+            ForceLaw::Pressure => unreachable!("a floating body cannot have Pressure walls"),
         };
         assert!(
             err.abs() < tolerance,

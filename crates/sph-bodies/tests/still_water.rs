@@ -1,14 +1,14 @@
 //! Still water in a tank: the pressure is hydrostatic, the walls carry the
 //! water's weight, no particle crosses a wall, and the free surface stays at
-//! its level. Both force laws.
+//! its level. Both of the paper's force laws, and the `Pressure` walls.
 
 mod common;
 
 use common::{G, hydrostatic_block, laws, setup, tank_walls};
-use sph_bodies::BoundarySettings;
 use sph_bodies::fluid::kernels::DVec2;
 use sph_bodies::fluid::{FluidSettings, Viscosity};
 use sph_bodies::gauge::pressure_at;
+use sph_bodies::{BodySpec, BoundarySettings, ForceLaw, Shape, Surface};
 
 const DX: f64 = 0.01;
 const W: f64 = 0.4;
@@ -51,7 +51,28 @@ fn settings_h() -> f64 {
     .h()
 }
 
-fn settle(law: sph_bodies::ForceLaw) -> Measured {
+/// The tank for `law`. The paper's walls are one row on the outline, and the
+/// fluid keeps about a spacing from them. The `Pressure` walls are three
+/// rows continuing the fluid's lattice into the solid, so their outline is
+/// the water's edge, half a spacing from the fluid's outer particles.
+fn tank_for(law: ForceLaw) -> BodySpec {
+    if law != ForceLaw::Pressure {
+        return tank_walls(W, 2.0 * D, law);
+    }
+    let points = vec![
+        DVec2::new(FLOOR, 2.0 * D),
+        DVec2::splat(FLOOR),
+        DVec2::new(W - FLOOR, FLOOR),
+        DVec2::new(W - FLOOR, 2.0 * D),
+    ];
+    BodySpec {
+        surface: Surface::SolidRight,
+        layers: 3,
+        ..BodySpec::wall("tank", Shape::Polyline { points }, law)
+    }
+}
+
+fn settle(law: ForceLaw) -> Measured {
     // Monaghan's artificial viscosity (α = 0.1) damps the column's bounce on
     // the wall's repulsion within the run; with ν = 1e-6 it rings for seconds.
     let settings = FluidSettings {
@@ -69,7 +90,7 @@ fn settle(law: sph_bodies::ForceLaw) -> Measured {
         settings,
         BoundarySettings::for_depth(D, G),
         particles,
-        vec![tank_walls(W, 2.0 * D, law)],
+        vec![tank_for(law)],
         DVec2::new(-0.1, -0.1),
         DVec2::new(W + 0.1, 3.0 * D),
     );
@@ -132,14 +153,14 @@ fn settle(law: sph_bodies::ForceLaw) -> Measured {
 }
 
 /// Tolerances: 2% on the floor pressure and the wall load (the issue's
-/// figure; measured 0.2–0.8% and 0.2–0.4%), 3% on the interior gradient
+/// figure; measured 0.2–1.1% and 0.2–0.4%), 3% on the interior gradient
 /// (measured 0.6–1.6%: it includes the ≈ 0.5% mean compression of the Tait
 /// fluid at c0 = 20 m/s and the residual slow sloshing of a 1.2 s run), and
 /// dx on the surface level.
 #[test]
-fn still_water_is_hydrostatic_with_both_force_laws() {
+fn still_water_is_hydrostatic_with_every_force_law() {
     let rho_g_d = 1000.0 * G * D;
-    for (name, law) in laws() {
+    for (name, law) in laws().into_iter().chain([("pressure", ForceLaw::Pressure)]) {
         let m = settle(law);
         let err = |v: f64| (v - rho_g_d) / rho_g_d;
         println!(

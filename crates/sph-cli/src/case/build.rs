@@ -5,7 +5,7 @@ use glam::DVec2;
 use sph_waves::bodies::fluid::kernels::GridBox;
 use sph_waves::bodies::fluid::{Particles, Solver};
 use sph_waves::bodies::scenes::hydrostatic_block;
-use sph_waves::bodies::{Bodies, BodySpec, Dof, Shape, Surface};
+use sph_waves::bodies::{Bodies, BodySpec, Dof, ForceLaw, Shape, Surface};
 use sph_waves::flume::Flume;
 use sph_waves::paddle::PistonPaddle;
 use std::sync::Arc;
@@ -107,6 +107,26 @@ pub fn check(case: &Case) -> Result<(), Problem> {
         }
         if b.layers == 0 {
             return Err((at("layers"), "must be at least 1".into()));
+        }
+        if b.force_law == ForceLaw::Pressure {
+            if moving {
+                return Err((
+                    at("force_law"),
+                    "Pressure is for walls that do not accelerate (Fixed, Sinusoidal or \
+                     Sliding motion); a free body needs Unmodified or Modified"
+                        .into(),
+                ));
+            }
+            if b.layers < 3 {
+                return Err((
+                    at("layers"),
+                    format!(
+                        "the Pressure force law needs at least 3 rows of wall particles to \
+                         fill the kernel's support, got {}",
+                        b.layers
+                    ),
+                ));
+            }
         }
         if b.layers > 1 && b.surface == Surface::OnOutline {
             return Err((
@@ -303,6 +323,12 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
             dof: Dof::Prescribed(Arc::new(motion)),
             // Going up the face, the paddle is on the left and the water on the right.
             surface: Surface::SolidLeft,
+            // Dummy particles must fill the kernel's support behind the face.
+            layers: if p.force_law == ForceLaw::Pressure {
+                3
+            } else {
+                1
+            },
             ..BodySpec::wall(
                 PADDLE,
                 Shape::Polyline {
