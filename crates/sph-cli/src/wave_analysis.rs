@@ -179,13 +179,18 @@ fn wave_of(case: &Case, opts: WaveOptions) -> Result<(f64, f64, Option<f64>)> {
     Ok((period, depth, target))
 }
 
-fn pair(a: &GaugeWave, b: &GaugeWave, fa: (f64, f64), fb: (f64, f64), k: f64) -> GaugePair {
+/// The wavelength from the phase lag between gauges `a` and `b` (any
+/// distance apart), on the branch nearest linear theory's wavenumber `k`.
+pub fn wavelength_between(a: &GaugeWave, b: &GaugeWave, k: f64) -> f64 {
     let dl = b.x - a.x;
-    // η ∝ cos(ωt − kx): the phase grows by k Δx downstream, modulo 2π; take
-    // the branch nearest linear theory.
+    // η ∝ cos(ωt − kx): the phase grows by k Δx downstream, modulo 2π.
     let lag = (b.phase - a.phase).rem_euclid(TAU);
     let turns = ((k * dl - lag) / TAU).round();
-    let k_measured = (lag + TAU * turns) / dl;
+    TAU * dl / (lag + TAU * turns)
+}
+
+fn pair(a: &GaugeWave, b: &GaugeWave, fa: (f64, f64), fb: (f64, f64), k: f64) -> GaugePair {
+    let dl = b.x - a.x;
     let fraction = dl * k / TAU;
     let gs = (0.05..=0.45)
         .contains(&fraction)
@@ -194,7 +199,7 @@ fn pair(a: &GaugeWave, b: &GaugeWave, fa: (f64, f64), fb: (f64, f64), k: f64) ->
     GaugePair {
         gauges: (a.name.clone(), b.name.clone()),
         spacing: dl,
-        wavelength: TAU / k_measured,
+        wavelength: wavelength_between(a, b, k),
         incident_height: gs.map(|r| 2.0 * r.incident),
         reflection: gs.map(|r| r.coefficient()),
     }
@@ -298,5 +303,21 @@ mod tests {
         );
         assert!((p.reflection.unwrap() - 0.2).abs() < 1e-9);
         assert!((p.incident_height.unwrap() - 0.06).abs() < 1e-9);
+    }
+
+    /// A wave 3.6% longer than theory, read over 1.25 of its lengths: the
+    /// lag wraps past 2π and the branch nearest theory is the right one.
+    #[test]
+    fn a_wavelength_off_theory_comes_back_over_a_wrapped_lag() {
+        let (l, l_theory) = (2.3, 2.2208);
+        let k = TAU / l;
+        let (x1, x2) = (2.221, 2.221 + 1.25 * l);
+        let (f1, f2) = (fit_at(x1, k, 0.03, 0.0), fit_at(x2, k, 0.03, 0.0));
+        let got = wavelength_between(
+            &gauge("a", x1, f1.0, f1.1),
+            &gauge("b", x2, f2.0, f2.1),
+            TAU / l_theory,
+        );
+        assert!((got - l).abs() < 1e-9, "{got}");
     }
 }

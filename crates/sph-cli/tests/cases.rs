@@ -99,6 +99,33 @@ fn body_overlapping_a_wall_is_rejected() {
 }
 
 #[test]
+fn pressure_walls_need_three_layers_and_no_dynamics() {
+    let thin = GOOD.replace(
+        "motion: Fixed, surface: SolidOutside)",
+        "motion: Fixed, force_law: Pressure, surface: SolidOutside)",
+    );
+    let e = error_of(&thin);
+    assert!(
+        e.contains("bodies[0].layers") && e.contains("at least 3"),
+        "{e}"
+    );
+    parse_case(
+        &thin.replace("surface: SolidOutside)", "surface: SolidOutside, layers: 3)"),
+        Path::new("good.ron"),
+    )
+    .unwrap();
+    let floating = GOOD.replace(
+        "surface: SolidOutside),",
+        "surface: SolidOutside),\n        (name: \"box\", shape: Box(min: (0.15, 0.25), max: (0.25, 0.3)), motion: Heave, mass: 1.0, force_law: Pressure, surface: SolidInside, layers: 3),",
+    );
+    let e = error_of(&floating);
+    assert!(
+        e.contains("bodies[1].force_law") && e.contains("do not accelerate"),
+        "{e}"
+    );
+}
+
+#[test]
 fn nan_is_rejected() {
     let e = error_of(&GOOD.replace("c0: 20.0", "c0: NaN"));
     assert!(

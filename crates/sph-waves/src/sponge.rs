@@ -48,10 +48,15 @@ pub struct SpongeLayer {
     /// `a` of Eq. 19 (the paper: 2).
     #[serde(default = "default_a")]
     pub a: f64,
-    /// `b` of Eq. 19; default `1 + r_s` with `r_s = 10/i_s` (Eq. 21 without
+    /// `b` of Eq. 19; default `1 + r_s` with `r_s = r/i_s` (Eq. 21 without
     /// its garbled `exp(1/r_s)` term, see docs/waves.md).
     #[serde(default)]
     pub b: Option<f64>,
+    /// `r` in `r_s = r/i_s` (Eq. 20; the paper's 10), when `b` is not given:
+    /// the profile falls by a factor e over `1/r` of a wavelength, so a
+    /// smaller `r` spreads the damping over more of the layer.
+    #[serde(default)]
+    pub r: Option<f64>,
     /// Per step (the paper's) or time-consistent.
     #[serde(default = "default_model")]
     pub model: SpongeModel,
@@ -71,10 +76,10 @@ impl SpongeLayer {
         self.wavelength / dx
     }
 
-    /// `b`, the given one or `1 + 10/i_s`.
+    /// `b`, the given one or `1 + r/i_s` (`r` = 10 unless given).
     pub fn b(&self, dx: f64) -> f64 {
         self.b
-            .unwrap_or(1.0 + 10.0 / self.particles_per_wavelength(dx))
+            .unwrap_or(1.0 + self.r.unwrap_or(10.0) / self.particles_per_wavelength(dx))
     }
 
     /// Distance from the layer's end, or `None` outside the layer.
@@ -129,6 +134,11 @@ impl SpongeLayer {
         {
             return Err(("b", format!("must be finite and above 1, got {b}")));
         }
+        if let Some(r) = self.r
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(("r", format!("must be finite and positive, got {r}")));
+        }
         if let SpongeModel::TimeConsistent { reference_dt } = self.model
             && !(reference_dt.is_finite() && reference_dt > 0.0)
         {
@@ -153,6 +163,7 @@ mod tests {
             wavelength: 2.2,
             a: 2.0,
             b: None,
+            r: None,
             model,
         }
     }
@@ -182,6 +193,31 @@ mod tests {
             "outside the layer"
         );
         assert_eq!(s.depth_into(DVec2::new(9.0, 0.0)), Some(1.0));
+    }
+
+    /// `r` sets `b = 1 + r/i_s`, and with it how far into the layer the
+    /// damping reaches: the multiplier's exponent falls by e over `1/r` of
+    /// a wavelength (to first order in `r/i_s`).
+    #[test]
+    fn r_spreads_the_profile_over_the_layer() {
+        let dx = 0.01;
+        let spread = SpongeLayer {
+            r: Some(3.0),
+            ..layer(SpongeModel::PerStep)
+        };
+        assert!((spread.b(dx) - (1.0 + 3.0 / 220.0)).abs() < 1e-15);
+        let steep = layer(SpongeModel::PerStep);
+        // Half-way into the layer the spread profile still damps, the
+        // paper's r = 10 hardly does.
+        let half = 0.5 * steep.width;
+        let exponent = |s: &SpongeLayer| -s.multiplier(half, dx).ln();
+        assert!(exponent(&spread) > 20.0 * exponent(&steep));
+        assert!(spread.validate().is_ok());
+        let bad = SpongeLayer {
+            r: Some(0.0),
+            ..spread
+        };
+        assert_eq!(bad.validate().unwrap_err().0, "r");
     }
 
     /// Two half steps of the time-consistent model damp exactly as one full

@@ -1,4 +1,4 @@
-//! `sph-cli validate`: runs the paper's cavity and wedge cases, compares them
+//! `sph-cli validate`: runs the paper's cases and the empty flume, compares them
 //! with independent references and writes a Markdown report with SVG plots.
 //!
 //! Two tiers: `quick` (coarse, under 20 minutes on 2 cores) and `full` (the
@@ -12,6 +12,7 @@ pub mod decay;
 pub mod floating;
 pub mod plot;
 pub mod report;
+pub mod waves;
 pub mod wedge;
 
 use crate::case::{self, Case};
@@ -42,6 +43,8 @@ pub enum Suite {
     /// The floating bodies' still-water draught and natural periods,
     /// Sections 4.3–4.4.
     Floating,
+    /// The empty wave flume: height, wavelength, reflection, mean level.
+    Waves,
 }
 
 /// One suite's part of the report.
@@ -163,6 +166,7 @@ pub fn validate(tier: Tier, suites: &[Suite], out: &Path, stop: Arc<AtomicBool>)
             Suite::Cavity => cavity::suite(&runner, tier)?,
             Suite::Wedge => wedge::suite(&runner, tier)?,
             Suite::Floating => floating::suite(&runner, tier)?,
+            Suite::Waves => waves::suite(&runner, tier)?,
         });
     }
     let machine = machine();
