@@ -110,7 +110,10 @@ fn pressure_walls_need_three_layers_and_no_dynamics() {
         "{e}"
     );
     parse_case(
-        &thin.replace("surface: SolidOutside)", "surface: SolidOutside, layers: 3)"),
+        &thin.replace(
+            "surface: SolidOutside)",
+            "surface: SolidOutside, layers: 3)",
+        ),
         Path::new("good.ron"),
     )
     .unwrap();
