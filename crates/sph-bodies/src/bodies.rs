@@ -193,6 +193,8 @@ pub struct Bodies {
     last_accel: Vec<DVec2>,
     /// The solid particles in chunks, with their per-stage buffers.
     chunks: Vec<SolidChunk>,
+    /// Each body's force and torque at the current stage (a kept buffer).
+    loads: Vec<(DVec2, f64)>,
 }
 
 impl Bodies {
@@ -323,6 +325,7 @@ impl Bodies {
             gravity: fluid.gravity,
             last_accel: Vec::new(),
             chunks,
+            loads: Vec::new(),
         };
         this.place_prescribed(0.0);
         this.place_particles();
@@ -692,7 +695,9 @@ impl Coupling for Bodies {
         }
         // Scatter to the fluid and reduce per body, both in a fixed order
         // (chunks are in particle order), so the threads do not change the sums.
-        let mut loads = vec![(DVec2::ZERO, 0.0); self.bodies.len()];
+        let mut loads = std::mem::take(&mut self.loads);
+        loads.clear();
+        loads.resize(self.bodies.len(), (DVec2::ZERO, 0.0));
         for c in &chunks {
             for &(i, a, d) in &c.on_fluid {
                 rates.dvel[i as usize] += a;
@@ -706,9 +711,10 @@ impl Coupling for Bodies {
             }
         }
         self.chunks = chunks;
-        for (body, (force, torque)) in self.bodies.iter_mut().zip(loads) {
+        for (body, &(force, torque)) in self.bodies.iter_mut().zip(&loads) {
             body.record_stage_load(stage.index, force, torque);
         }
+        self.loads = loads;
         for (body, dy) in self
             .bodies
             .iter()

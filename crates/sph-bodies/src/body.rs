@@ -196,3 +196,47 @@ impl RigidBody {
         self.dof.mask(accel, alpha)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// The central difference gives `x'' = −ω² A sin(ωt + φ)` of a sinusoid
+    /// (its truncation, ω² e²/6, and the rounding of the velocities over
+    /// 2e = 2 µs are both below 1e-9 relative); a fixed wall does not
+    /// accelerate.
+    #[test]
+    fn a_prescribed_wall_accelerates_as_its_motion_says() {
+        let motion = SinusoidalMotion {
+            amplitude: DVec2::new(0.03, 0.0),
+            period: 1.2,
+            phase: 0.3,
+        };
+        let body = |dof| {
+            RigidBody::new(
+                "paddle".into(),
+                0.0,
+                0.0,
+                dof,
+                ForceLaw::Pressure,
+                BodyState {
+                    cog: DVec2::new(0.0, 0.5),
+                    angle: 0.0,
+                    vel: DVec2::ZERO,
+                    omega: 0.0,
+                },
+                0..0,
+            )
+        };
+        let paddle = body(Dof::Prescribed(Arc::new(motion)));
+        let w = std::f64::consts::TAU / motion.period;
+        for t in [0.1, 0.7, 2.05] {
+            let exact = -w * w * motion.amplitude.x * (w * t + motion.phase).sin();
+            let got = paddle.wall_acceleration(t);
+            assert_relative_eq!(got.x, exact, max_relative = 1e-6);
+            assert_eq!(got.y, 0.0);
+        }
+        assert_eq!(body(Dof::Fixed).wall_acceleration(0.4), DVec2::ZERO);
+    }
+}
