@@ -160,6 +160,18 @@ struct SolidChunk {
     scratch: Vec<(u32, DVec2, f64, f64)>,
 }
 
+/// `∇_i W_ib` of a fluid particle `i` and a solid particle `b`, from
+/// `r_bi = r_b − r_i`, its length and the kernel's `dW/dr` there (so
+/// `r_ib = −r_bi`); zero for coincident particles, which have no direction.
+#[inline]
+fn grad_w_ib(r_bi: DVec2, r: f64, dw: f64) -> DVec2 {
+    if r > 0.0 {
+        -r_bi * (dw / r)
+    } else {
+        DVec2::ZERO
+    }
+}
+
 /// Every body's particle ranges cut into [`SolidChunk`]s.
 fn chunks_of(bodies: &[RigidBody]) -> Vec<SolidChunk> {
     let mut chunks = Vec::new();
@@ -516,12 +528,7 @@ impl Bodies {
             for &(i, r_bi, r, dw) in near.iter() {
                 let i = i as usize;
                 let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
-                // ∇_i W_ib with r_ib = −r_bi.
-                let grad_w = if r > 0.0 {
-                    -r_bi * (dw / r)
-                } else {
-                    DVec2::ZERO
-                };
+                let grad_w = grad_w_ib(r_bi, r, dw);
                 let p_rho2_i = (stage.pressure[i] + p_bg) / (rho_i * rho_i);
                 let u_ib = fluid.vel[i] - u_b;
                 let a_i = pressure_pair(m_b, p_rho2_i, p_rho2_b, 0.0, grad_w)
@@ -609,12 +616,8 @@ impl Bodies {
                         a_i: a_fluid[i],
                     };
                     let f_bi = law.solid_acceleration(&pair);
-                    // ∇_i W_ib with r_ib = −r_bi; the wall's own velocity (no-slip).
-                    let grad_w = if r > 0.0 {
-                        -r_bi * (dw / r)
-                    } else {
-                        DVec2::ZERO
-                    };
+                    // The wall's own velocity in u_ij (no-slip).
+                    let grad_w = grad_w_ib(r_bi, r, dw);
                     let viscous = visc.pair(&ViscousPair {
                         m_j: m_b,
                         rho_i,
