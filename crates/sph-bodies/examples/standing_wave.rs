@@ -18,7 +18,8 @@
 //! Keys (defaults in brackets): depth [0.3], length [0.96], amp [0.0231],
 //! c0 [20], nu [1e-6], periods [6], settle [1], periodic [0], cfl [0.25],
 //! hdx [1.33], kernel=cubic|wendland, filter=shepard:N|none|delta:D,
-//! visc=art:A (Lo–Shao by default), ap=off, shift=A (Lind), law=mod|pressure
+//! visc=art:A (Lo–Shao by default), ap=off, eps_pos [0.01], eps_neg [0.2]
+//! (the artificial pressure's ε for p ≥ 0 and p < 0), shift=A (Lind), law=mod|pressure
 //! (the latter with three layers of wall particles),
 //! beta [2], alpha_scale [1].
 
@@ -92,6 +93,8 @@ fn main() -> Result<(), String> {
     if kv.get("ap").is_some_and(|v| v == "off") {
         s.artificial_pressure.enabled = false;
     }
+    s.artificial_pressure.eps_positive = get("eps_pos", s.artificial_pressure.eps_positive)?;
+    s.artificial_pressure.eps_negative = get("eps_neg", s.artificial_pressure.eps_negative)?;
     let law = match kv.get("law").map(String::as_str) {
         Some("mod") => ForceLaw::Modified { phi: 1.1 },
         Some("pressure") => ForceLaw::Pressure,
