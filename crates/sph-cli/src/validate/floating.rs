@@ -25,7 +25,7 @@ use anyhow::{Context, Result};
 use glam::DVec2;
 use sph_waves::bodies::{ForceLaw, Shape, Surface};
 use sph_waves::dispersion::wavenumber;
-use sph_waves::sponge::{Side, SpongeLayer};
+use sph_waves::sponge::{Side, SpongeLayer, SpongeModel};
 use std::f64::consts::PI;
 
 const RHO: f64 = 1000.0;
@@ -193,7 +193,9 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
         body,
     ];
     case.paddle = None;
-    // The case's own sponge settings, re-placed at both ends of the tank.
+    // The paper's sponge (Eq. 19–21 with r = 10, applied every step) at both
+    // ends of the tank, as docs/validation.md's decay figures were made;
+    // the case's own sponge is tuned for its incident waves.
     let template = case
         .sponges
         .first()
@@ -204,6 +206,9 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
         end,
         width: sponge,
         wavelength: sponge,
+        r: None,
+        b: None,
+        model: SpongeModel::PerStep,
         ..template
     };
     case.sponges = vec![layer(Side::Left, left), layer(Side::Right, right)];

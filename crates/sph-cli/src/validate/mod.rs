@@ -10,6 +10,7 @@
 pub mod cavity;
 pub mod decay;
 pub mod floating;
+pub mod in_waves;
 pub mod plot;
 pub mod report;
 pub mod waves;
@@ -45,6 +46,9 @@ pub enum Suite {
     Floating,
     /// The empty wave flume: height, wavelength, reflection, mean level.
     Waves,
+    /// The floating bodies in regular waves: response, reflection,
+    /// transmission and hull pressures, Sections 4.3–4.4.
+    InWaves,
 }
 
 /// One suite's part of the report.
@@ -167,6 +171,7 @@ pub fn validate(tier: Tier, suites: &[Suite], out: &Path, stop: Arc<AtomicBool>)
             Suite::Wedge => wedge::suite(&runner, tier)?,
             Suite::Floating => floating::suite(&runner, tier)?,
             Suite::Waves => waves::suite(&runner, tier)?,
+            Suite::InWaves => in_waves::suite(&runner, tier)?,
         });
     }
     let machine = machine();

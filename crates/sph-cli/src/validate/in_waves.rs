@@ -1,0 +1,632 @@
+//! The paper's floating bodies in regular waves (Sections 4.3–4.4): the
+//! rolling barge and the heaving pile-supported breakwaters, each with the
+//! modified and the unmodified force, and the same flume without the body.
+//!
+//! From each run's gauges (harmonic fits over the last periods, as
+//! `sph-cli waves` does):
+//!
+//! - the incident wave at the body: height and phase at the body's centre in
+//!   the run without it;
+//! - the body's response: roll amplitude over the incident wave slope
+//!   `k a_I`, or heave amplitude over `a_I`, and its phase lag behind the
+//!   incident crest at the body's centre;
+//! - the reflection coefficient, Goda–Suzuki on the two upstream gauges, and
+//!   the transmission coefficient, the downstream height over the incident
+//!   height of the same analysis;
+//! - the hull pressure gauges' mean and first-harmonic amplitude.
+//!
+//! The experiments (Jung 2004, Tolba 1998) are not available to us. What is
+//! asserted has a known answer: the flume delivers the asked-for wave to the
+//! body, and a passive body cannot send on more energy than it receives,
+//! `K_r² + K_t² ≤ 1`.
+
+use super::plot::{Axes, Series, line_plot};
+use super::report::{Check, checks_table, fmt, table};
+use super::{Runner, Section, Tier, column, read_csv};
+use crate::case::{Case, Probe, SurfaceGauge};
+use crate::wave_analysis::{WaveOptions, WaveReport, analyse};
+use anyhow::{Context, Result};
+use glam::DVec2;
+use sph_waves::bodies::{ForceLaw, Shape};
+use sph_waves::dispersion::LinearWave;
+use sph_waves::reflection::harmonic_fit;
+use std::f64::consts::TAU;
+use std::path::Path;
+
+/// A floating body of the paper in its flume.
+struct WaveBody {
+    /// The bundled case and the body's name in it.
+    case: &'static str,
+    body: &'static str,
+    /// Rolls (the barge) or heaves (the breakwaters).
+    roll: bool,
+    /// Particle spacing, m: quick and full tier (`None`: not in that tier).
+    dx: (Option<f64>, f64),
+    /// Quick tier only: stretches of flume cut out, `(x, length)`, so the
+    /// body sits nearer the paddle and the sponge nearer the body.
+    quick_cuts: &'static [(f64, f64)],
+    /// The paper's errors against its experiment, modified / unmodified
+    /// (roll amplitude, peak pressures), where it reports them.
+    paper: &'static [(&'static str, &'static str)],
+}
+
+const BODIES: [WaveBody; 3] = [
+    WaveBody {
+        case: "barge",
+        body: "barge",
+        roll: true,
+        // Draught 0.05 m: three spacings at 1/60 m.
+        dx: (Some(1.0 / 60.0), 0.01),
+        // The barge moves from 1.8 L to 1.35 L from the paddle, and the
+        // sponge starts 1.2 m behind the last gauge instead of 2.9 m.
+        quick_cuts: &[(2.78, 1.0), (5.2, 1.68)],
+        paper: &[
+            ("roll amplitude", "9% / 19%"),
+            ("PG2 peak pressure", "48% / 58%"),
+            ("PG3 peak pressure", "35% / 62%"),
+        ],
+    },
+    WaveBody {
+        case: "breakwater-a",
+        body: "breakwater",
+        roll: false,
+        dx: (Some(0.01), 0.006),
+        quick_cuts: &[],
+        paper: &[],
+    },
+    WaveBody {
+        case: "breakwater-b",
+        body: "breakwater",
+        roll: false,
+        dx: (None, 0.006),
+        quick_cuts: &[],
+        paper: &[("PG1 peak pressure", "72% / 171%")],
+    },
+];
+
+/// Cuts the stretch `x..x + length` out of the flume: everything beyond it
+/// (bodies, gauges, sponges, the fill, the domain's end) moves upstream by
+/// `length`. A body or gauge in the stretch is an error.
+fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
+    let shift = |p: DVec2| {
+        if p.x >= x + length {
+            p - DVec2::new(length, 0.0)
+        } else {
+            p
+        }
+    };
+    let inside = |px: f64| px > x && px < x + length;
+    for b in &mut case.bodies {
+        let points: Vec<DVec2> = match &b.shape {
+            Shape::Box { min, max } => vec![*min, *max],
+            Shape::Polyline { points } => points.clone(),
+            Shape::Polygon { vertices } => vertices.clone(),
+            Shape::Wedge { keel, width, .. } => {
+                vec![
+                    *keel - DVec2::X * (0.5 * width),
+                    *keel + DVec2::X * (0.5 * width),
+                ]
+            }
+        };
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.x), hi.max(p.x))
+            });
+        let overlaps = match &b.shape {
+            Shape::Polyline { points } => points.iter().any(|p| inside(p.x)),
+            _ => lo < x + length && hi > x,
+        };
+        anyhow::ensure!(
+            !overlaps,
+            "body `{}` lies in the cut x = {x}–{} m",
+            b.name,
+            x + length
+        );
+        b.shape = match &b.shape {
+            Shape::Box { min, max } => Shape::Box {
+                min: shift(*min),
+                max: shift(*max),
+            },
+            Shape::Polyline { points } => Shape::Polyline {
+                points: points.iter().map(|&p| shift(p)).collect(),
+            },
+            Shape::Polygon { vertices } => Shape::Polygon {
+                vertices: vertices.iter().map(|&p| shift(p)).collect(),
+            },
+            Shape::Wedge {
+                keel,
+                width,
+                deadrise_deg,
+                height,
+            } => Shape::Wedge {
+                keel: shift(*keel),
+                width: *width,
+                deadrise_deg: *deadrise_deg,
+                height: *height,
+            },
+        };
+        b.cog = b.cog.map(shift);
+    }
+    for p in &mut case.probes {
+        match p {
+            Probe::Surface(g) => {
+                anyhow::ensure!(!inside(g.x), "gauge `{}` is inside the cut", g.name);
+                g.x = shift(DVec2::new(g.x, 0.0)).x;
+            }
+            Probe::Pressure { point, .. } => *point = shift(*point),
+            Probe::Line(l) => {
+                l.from = shift(l.from);
+                l.to = shift(l.to);
+            }
+            Probe::Body { .. } => {}
+        }
+    }
+    for s in &mut case.sponges {
+        s.end = shift(DVec2::new(s.end, 0.0)).x;
+    }
+    for f in &mut case.fill {
+        f.max = shift(f.max);
+    }
+    case.domain.max = shift(case.domain.max);
+    Ok(case)
+}
+
+/// The body's centre (its box's), m.
+fn centre(case: &Case, body: &str) -> Result<DVec2> {
+    let b = case
+        .bodies
+        .iter()
+        .find(|b| b.name == body)
+        .with_context(|| format!("{}: no body `{body}`", case.name))?;
+    match b.shape {
+        Shape::Box { min, max } => Ok(0.5 * (min + max)),
+        _ => anyhow::bail!("{}: body `{body}` is not a box", case.name),
+    }
+}
+
+/// The same flume without `body` (and its probes), with a gauge at the
+/// body's centre for the incident wave there.
+fn without_body(mut case: Case, body: &str) -> Result<Case> {
+    let x_c = centre(&case, body)?.x;
+    case.name = format!("{}-empty", case.name);
+    case.bodies.retain(|b| b.name != body);
+    case.probes.retain(|p| match p {
+        Probe::Body { body: b } => b != body,
+        Probe::Pressure { body: b, .. } => b.as_deref() != Some(body),
+        _ => true,
+    });
+    case.probes.push(Probe::Surface(SurfaceGauge {
+        name: "eta_body".into(),
+        x: x_c,
+    }));
+    Ok(case)
+}
+
+/// The flume's wave: period, wavelength, wavenumber, target height.
+fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
+    use sph_waves::paddle::PaddleStroke;
+    let paddle = case.paddle.as_ref().context("no paddle")?;
+    let PaddleStroke::Target {
+        height,
+        period,
+        depth,
+    } = paddle.stroke
+    else {
+        anyhow::bail!("{}: the paddle's stroke is not a target wave", case.name);
+    };
+    let wave = LinearWave::new(period, depth, case.fluid.gravity.length())
+        .context("no linear wave for the paddle's target")?;
+    Ok((wave, height))
+}
+
+/// The quick tier's end time: the ramp, then until the full-height front
+/// has reached the farthest gauge and what the body reflects has come back
+/// to the nearest (at the group speed), and three periods to fit.
+fn quick_end(case: &Case, x_body: f64, wave: &LinearWave) -> f64 {
+    let xs: Vec<f64> = case
+        .probes
+        .iter()
+        .filter_map(|p| match p {
+            Probe::Surface(g) => Some(g.x),
+            _ => None,
+        })
+        .collect();
+    let far = xs.iter().copied().fold(0.0, f64::max);
+    let near = xs.iter().copied().fold(f64::INFINITY, f64::min);
+    let ramp = case.paddle.as_ref().map_or(0.0, |p| p.ramp_periods);
+    let travel = far.max(2.0 * x_body - near) / wave.group_velocity;
+    (ramp + 3.0) * (TAU / wave.omega) + travel
+}
+
+/// One run with the body: what the table shows.
+struct BodyFigures {
+    /// Response amplitude operator: roll / (k a_I), or heave / a_I.
+    rao: f64,
+    /// Lag of the motion behind the incident crest at the body, deg.
+    lag_deg: f64,
+    /// Goda–Suzuki on the upstream pair: incident height (m) and `K_r`.
+    incident: f64,
+    reflection: f64,
+    /// Downstream height over the incident height.
+    transmission: f64,
+    /// Per hull pressure gauge: name, mean (Pa), first-harmonic amplitude
+    /// (Pa), peak over the window (Pa).
+    pressures: Vec<(String, f64, f64, f64)>,
+}
+
+/// The first-harmonic amplitude and phase `atan2(B, A)` of column `name`
+/// over the report's window, and its mean there.
+fn harmonic(dir: &Path, name: &str, r: &WaveReport) -> Result<(f64, f64, f64, f64)> {
+    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
+    let t = column(&h, &rows, "t")?;
+    let s = column(&h, &rows, name)?;
+    let (tw, sw): (Vec<f64>, Vec<f64>) = t
+        .iter()
+        .zip(&s)
+        .filter(|(t, v)| **t >= r.window.0 && **t <= r.window.1 && v.is_finite())
+        .map(|(t, v)| (*t, *v))
+        .unzip();
+    let omega = TAU / r.period;
+    let (a, b) = harmonic_fit(&tw, &sw, omega)
+        .with_context(|| format!("{}: too few samples of {name}", dir.display()))?;
+    let mean = sw.iter().sum::<f64>() / sw.len().max(1) as f64;
+    let peak = sw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok((a.hypot(b), b.atan2(a), mean, peak))
+}
+
+/// The body's roll in degrees, or its heave in mm from the start, against t.
+fn motion_of(f: &WaveBody, dir: &Path) -> Result<Vec<(f64, f64)>> {
+    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
+    let t = column(&h, &rows, "t")?;
+    Ok(if f.roll {
+        let a = column(&h, &rows, &format!("{}.angle", f.body))?;
+        t.into_iter()
+            .zip(a)
+            .map(|(t, a)| (t, a.to_degrees()))
+            .collect()
+    } else {
+        let y = column(&h, &rows, &format!("{}.y", f.body))?;
+        let y0 = y.first().copied().unwrap_or(0.0);
+        t.into_iter()
+            .zip(y)
+            .map(|(t, y)| (t, 1e3 * (y - y0)))
+            .collect()
+    })
+}
+
+/// Wraps an angle to (−180°, 180°].
+fn wrap_deg(mut a: f64) -> f64 {
+    while a > 180.0 {
+        a -= 360.0;
+    }
+    while a <= -180.0 {
+        a += 360.0;
+    }
+    a
+}
+
+fn gauge<'a>(r: &'a WaveReport, name: &str) -> Result<&'a crate::wave_analysis::GaugeWave> {
+    r.gauges
+        .iter()
+        .find(|g| g.name == name)
+        .with_context(|| format!("no gauge `{name}`"))
+}
+
+/// The figures of the body run in `dir`, against the empty run's incident
+/// wave at the body (`eta_body`: height, phase).
+fn body_figures(
+    f: &WaveBody,
+    case: &Case,
+    dir: &Path,
+    window: WaveOptions,
+    incident_at_body: (f64, f64),
+) -> Result<BodyFigures> {
+    let r = analyse(dir, window)?;
+    let k = TAU / r.theory_wavelength;
+    let up = r
+        .pairs
+        .iter()
+        .find(|p| p.gauges == ("eta_up1".to_string(), "eta_up2".to_string()))
+        .context("no eta_up1 → eta_up2 pair")?;
+    let incident = up
+        .incident_height
+        .context("the upstream pair is not 0.05–0.45 L apart")?;
+    let reflection = up
+        .reflection
+        .context("no reflection from the upstream pair")?;
+    let transmission = gauge(&r, "eta_down")?.height / incident;
+    let column_name = if f.roll {
+        format!("{}.angle", f.body)
+    } else {
+        format!("{}.y", f.body)
+    };
+    let (amp, phase, _, _) = harmonic(dir, &column_name, &r)?;
+    let a_i = 0.5 * incident_at_body.0;
+    let rao = if f.roll { amp / (k * a_i) } else { amp / a_i };
+    // η = R cos(ωt − φ): a larger φ is later.
+    let lag_deg = wrap_deg((phase - incident_at_body.1).to_degrees());
+    let mut pressures = Vec::new();
+    for p in &case.probes {
+        if let Probe::Pressure { name, .. } = p {
+            let (amp, _, mean, peak) = harmonic(dir, name, &r)?;
+            pressures.push((name.clone(), mean, amp, peak));
+        }
+    }
+    Ok(BodyFigures {
+        rao,
+        lag_deg,
+        incident,
+        reflection,
+        transmission,
+        pressures,
+    })
+}
+
+/// Runs every body of the tier with both force laws and without the body.
+pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
+    let mut checks = Vec::new();
+    let mut md = String::from(
+        "### Floating bodies in regular waves (paper Sections 4.3–4.4)\n\n\
+         Each body in its flume (`cases/barge.ron`, `breakwater-a.ron`, `breakwater-b.ron`) with \
+         the modified (Eq. 17–18, φ = 1.1) and the unmodified force, and the same flume without \
+         the body. First-harmonic fits over the last periods of each record. *Incident H at the \
+         body*: the run without it, at the body's centre. *RAO*: roll amplitude over the incident \
+         wave slope k a_I, or heave amplitude over a_I, with a_I from the run without the body. \
+         *Lag*: the motion's phase behind the incident crest at the body's centre (roll positive \
+         anticlockwise, heave positive up). *K_r*, *H_I*: Goda–Suzuki on the two upstream gauges. \
+         *K_t*: the downstream gauge's height over H_I. Pressures: the hull gauges' mean, \
+         first-harmonic amplitude and peak over the window. The experiments (Jung 2004, Tolba \
+         1998) are not available to us, so the paper's errors against them are quoted beside \
+         ours, not recomputed.\n\n",
+    );
+    for f in &BODIES {
+        let dx = match tier {
+            Tier::Quick => match f.dx.0 {
+                Some(dx) => dx,
+                None => continue,
+            },
+            Tier::Full => f.dx.1,
+        };
+        let mut base = runner.case(f.case, dx, &["time.output_interval=1.0"])?;
+        let (wave, target) = wave_of(&base)?;
+        let periods = match tier {
+            Tier::Quick => {
+                for &(x, len) in f.quick_cuts {
+                    base = cut_flume(base, x, len)?;
+                }
+                base.time.end = quick_end(&base, centre(&base, f.body)?.x, &wave);
+                3.0
+            }
+            Tier::Full => 5.0,
+        };
+        base.time.probe_interval = Some((TAU / wave.omega) / 60.0);
+        let window = WaveOptions {
+            from: Some(base.time.end - periods * (TAU / wave.omega)),
+            ..WaveOptions::default()
+        };
+        let empty = without_body(base.clone(), f.body)?;
+        crate::case::build::check(&empty)
+            .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", empty.name))?;
+        let (dir, _) = runner.run(&format!("{}-empty-{dx}", f.case), &empty)?;
+        let r = analyse(&dir, window)?;
+        let at_body = gauge(&r, "eta_body")?;
+        let incident_at_body = (at_body.height, at_body.phase);
+
+        let mut figures = Vec::new();
+        let mut series = Vec::new();
+        for (law, force_law) in [
+            ("modified", ForceLaw::Modified { phi: 1.1 }),
+            ("unmodified", ForceLaw::Unmodified),
+        ] {
+            let mut case = base.clone();
+            for b in case.bodies.iter_mut().filter(|b| b.name == f.body) {
+                b.force_law = force_law;
+            }
+            crate::case::build::check(&case)
+                .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
+            let (dir, _) = runner.run(&format!("{}-{law}-{dx}", f.case), &case)?;
+            let fig = body_figures(f, &case, &dir, window, incident_at_body)?;
+            series.push(Series::line(law, motion_of(f, &dir)?));
+            checks.push(Check::at_most(
+                format!("{} ({law}): K_r² + K_t²", f.case),
+                fig.reflection.powi(2) + fig.transmission.powi(2),
+                1.1,
+                "a passive body sends on no more energy than it receives; 10% for the gauges \
+                 (each height to about 5%, so its square to 10%)",
+            ));
+            figures.push((law, fig));
+        }
+        let band = match tier {
+            Tier::Quick => (
+                (0.80, 1.05),
+                "the empty flume at H/dx = 3 loses 5–12% by 1–2 L (docs/validation.md, waves); \
+                 20% below, 5% above",
+            ),
+            Tier::Full => (
+                (0.90, 1.05),
+                "the empty flume at dx = 0.01 m loses 5% by 1 L and a little more beyond; 10% \
+                 below, 5% above",
+            ),
+        };
+        checks.push(Check::within(
+            format!("{}: incident H at the body / target", f.case),
+            incident_at_body.0 / target,
+            band.0,
+            band.1,
+        ));
+        md += &section_table(f, dx, &base, &wave, target, incident_at_body, &figures);
+        let file = format!("in_waves_{}.svg", f.case);
+        let title = format!(
+            "{}: {} in waves",
+            f.case,
+            if f.roll { "roll" } else { "heave" }
+        );
+        line_plot(
+            &runner.out.join(&file),
+            &Axes {
+                title: &title,
+                x: "t (s)",
+                y: if f.roll { "roll (deg)" } else { "heave (mm)" },
+            },
+            &series,
+        )?;
+        md += &format!("![{title}]({file})\n\n");
+    }
+    md += &checks_table(&checks);
+    Ok(Section {
+        markdown: md,
+        checks,
+    })
+}
+
+/// One body's table: modified against unmodified, row by quantity.
+fn section_table(
+    f: &WaveBody,
+    dx: f64,
+    case: &Case,
+    wave: &LinearWave,
+    target: f64,
+    incident_at_body: (f64, f64),
+    figures: &[(&str, BodyFigures)],
+) -> String {
+    let x_c = centre(case, f.body).map_or(f64::NAN, |c| c.x);
+    let mut md = format!(
+        "**{}** ({}, dx = {dx:.4} m, to t = {:.1} s; body centre {:.2} m = {:.2} L from the \
+         paddle; T = {:.2} s, L = {:.3} m, target H = {} mm). Incident H at the body {} mm \
+         ({} of the target).\n\n",
+        f.case,
+        if f.roll { "roll only" } else { "heave only" },
+        case.time.end,
+        x_c,
+        x_c / wave.length,
+        (TAU / wave.omega),
+        wave.length,
+        1e3 * target,
+        fmt(1e3 * incident_at_body.0),
+        fmt(incident_at_body.0 / target),
+    );
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let motion = if f.roll {
+        "roll RAO θ/(k a_I)"
+    } else {
+        "heave RAO z/a_I"
+    };
+    let row = |name: &str, get: &dyn Fn(&BodyFigures) -> String| -> Vec<String> {
+        let mut r = vec![name.to_string()];
+        r.extend(figures.iter().map(|(_, fig)| get(fig)));
+        r
+    };
+    rows.push(row(motion, &|g| fmt(g.rao)));
+    rows.push(row("lag behind the incident crest (deg)", &|g| {
+        format!("{:.0}", g.lag_deg)
+    }));
+    rows.push(row("H_I upstream (mm)", &|g| fmt(1e3 * g.incident)));
+    rows.push(row("K_r", &|g| fmt(g.reflection)));
+    rows.push(row("K_t", &|g| fmt(g.transmission)));
+    rows.push(row("K_r² + K_t²", &|g| {
+        fmt(g.reflection.powi(2) + g.transmission.powi(2))
+    }));
+    if let Some((_, first)) = figures.first() {
+        for (k, (name, ..)) in first.pressures.iter().enumerate() {
+            rows.push(row(&format!("{name} mean (Pa)"), &|g| {
+                format!("{:.0}", g.pressures[k].1)
+            }));
+            rows.push(row(&format!("{name} amplitude (Pa)"), &|g| {
+                format!("{:.0}", g.pressures[k].2)
+            }));
+            rows.push(row(&format!("{name} peak (Pa)"), &|g| {
+                format!("{:.0}", g.pressures[k].3)
+            }));
+        }
+    }
+    let mut header = vec!["quantity"];
+    header.extend(figures.iter().map(|(law, _)| *law));
+    md += &table(&header, &rows);
+    if !f.paper.is_empty() {
+        md += "\nThe paper's errors against the experiment, modified / unmodified: ";
+        md += &f
+            .paper
+            .iter()
+            .map(|(what, e)| format!("{what} {e}"))
+            .collect::<Vec<_>>()
+            .join("; ");
+        md += ".\n";
+    }
+    md += "\n";
+    md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn load(name: &str) -> Case {
+        let path = crate::case::find_case(name, &crate::cases_dir()).unwrap();
+        crate::case::load_case_file(&path).unwrap().0
+    }
+
+    #[test]
+    fn the_quick_barge_keeps_its_gauges_about_the_body() {
+        let c = load("barge");
+        let mut q = c.clone();
+        for &(x, len) in BODIES[0].quick_cuts {
+            q = cut_flume(q, x, len).unwrap();
+        }
+        crate::case::build::check(&q).unwrap();
+        // The barge and every gauge behind the first cut move by its length;
+        // the upstream pair does not move.
+        let shift = |c: &Case| centre(c, "barge").unwrap().x;
+        assert_relative_eq!(shift(&c) - shift(&q), 1.0, epsilon = 1e-12);
+        let xs = |c: &Case| -> Vec<f64> {
+            c.probes
+                .iter()
+                .filter_map(|p| match p {
+                    Probe::Surface(g) => Some(g.x),
+                    _ => None,
+                })
+                .collect()
+        };
+        let (a, b) = (xs(&c), xs(&q));
+        assert_eq!(&a[..2], &b[..2]);
+        for k in 2..4 {
+            assert_relative_eq!(a[k] - b[k], 1.0, epsilon = 1e-12);
+        }
+        // The sponge keeps its width and ends where the flume now ends.
+        assert_relative_eq!(q.sponges[0].end, q.fill[0].max.x, epsilon = 1e-12);
+        assert_relative_eq!(c.fill[0].max.x - q.fill[0].max.x, 2.68, epsilon = 1e-12);
+        assert!(q.sponges[0].end - q.sponges[0].width > b[4]);
+        // A cut through the body is refused.
+        assert!(cut_flume(c.clone(), 4.0, 0.5).is_err());
+        assert!(cut_flume(c, 3.5, 0.5).is_err(), "the front gauge at 3.81 m");
+    }
+
+    #[test]
+    fn the_empty_flume_has_a_gauge_where_the_body_was() {
+        for f in &BODIES {
+            let c = load(f.case);
+            let x_c = centre(&c, f.body).unwrap().x;
+            let e = without_body(c, f.body).unwrap();
+            crate::case::build::check(&e).unwrap();
+            assert!(e.bodies.iter().all(|b| b.name != f.body));
+            assert!(
+                e.probes
+                    .iter()
+                    .all(|p| !matches!(p, Probe::Pressure { .. }))
+            );
+            assert!(e.probes.iter().any(|p| matches!(
+                p,
+                Probe::Surface(g) if g.name == "eta_body" && g.x == x_c
+            )));
+        }
+    }
+
+    #[test]
+    fn angles_wrap_to_a_half_turn() {
+        assert_relative_eq!(wrap_deg(190.0), -170.0);
+        assert_relative_eq!(wrap_deg(-180.0), 180.0);
+        assert_relative_eq!(wrap_deg(720.0 + 45.0), 45.0);
+        assert!((wrap_deg(std::f64::consts::PI.to_degrees()) - 180.0).abs() < 1e-9);
+    }
+}
