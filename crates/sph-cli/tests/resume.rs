@@ -77,3 +77,53 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
         "the index covers the snapshots of both parts"
     );
 }
+
+#[test]
+fn a_validation_run_killed_part_way_is_continued_not_restarted() {
+    use sph_cli::validate::Runner;
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicBool;
+    let tmp = tempfile::tempdir().unwrap();
+    let runner = Runner {
+        out: tmp.path().to_path_buf(),
+        stop: Arc::new(AtomicBool::new(false)),
+    };
+    let path = sph_cli::case::find_case("demo", &sph_cli::cases_dir()).unwrap();
+    let dx = sph_cli::case::load_case_file(&path).unwrap().0.fluid.dx;
+    let case = runner.case("demo", dx, &["time.end=0.04"]).unwrap();
+    let (whole, _) = runner.run("whole", &case).unwrap();
+
+    // A run of the same case killed at t = 0.02 s: its snapshots and probes
+    // so far, no summary.
+    let killed = tmp.path().join("killed");
+    let mut half = case.clone();
+    half.time.end = 0.02;
+    let opts = sph_cli::run::RunOptions {
+        out: killed.clone(),
+        quiet: true,
+        resume: false,
+        stop: Arc::new(AtomicBool::new(false)),
+    };
+    sph_cli::run::run_case(&half, &opts).unwrap();
+    let text = ron::ser::to_string_pretty(&case, ron::ser::PrettyConfig::default()).unwrap();
+    std::fs::write(killed.join("case.ron"), text).unwrap();
+    std::fs::remove_file(killed.join("summary.json")).unwrap();
+    let first = std::fs::metadata(killed.join("snapshots/snap_000000.h5"))
+        .unwrap()
+        .modified()
+        .unwrap();
+
+    let (dir, summary) = runner.run("killed", &case).unwrap();
+    assert_eq!(summary.exit_state, "completed");
+    let again = std::fs::metadata(dir.join("snapshots/snap_000000.h5"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(first, again, "the first part was kept, not rerun");
+    let rows = |d: &Path| std::fs::read_to_string(d.join("probes.csv")).unwrap();
+    assert_eq!(
+        rows(&whole),
+        rows(&dir),
+        "the continued run equals the whole one"
+    );
+}

@@ -82,21 +82,32 @@ impl Runner {
     }
 
     /// Runs `case` into `out/<label>`, or reuses a completed run of the same
-    /// case there. Returns the run's folder and summary.
+    /// case there, or continues an unfinished one (interrupted, or killed
+    /// with its snapshots on disk) from its last snapshot, so a long tier
+    /// can be run a piece at a time. Returns the run's folder and summary.
     pub fn run(&self, label: &str, case: &Case) -> Result<(PathBuf, Summary)> {
         let dir = self.out.join(label);
         if let Some(summary) = reusable(&dir, case) {
             println!("{label}: reusing the completed run in {}", dir.display());
             return Ok((dir, summary));
         }
-        if dir.exists() {
-            std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
+        let resume = resumable(&dir, case);
+        if resume {
+            println!(
+                "{label}: continuing the unfinished run in {}",
+                dir.display()
+            );
+        } else {
+            if dir.exists() {
+                std::fs::remove_dir_all(&dir)
+                    .with_context(|| format!("clearing {}", dir.display()))?;
+            }
+            println!("{label}: running {} at dx = {} m", case.name, case.fluid.dx);
         }
-        println!("{label}: running {} at dx = {} m", case.name, case.fluid.dx);
         let opts = RunOptions {
             out: dir.clone(),
             quiet: false,
-            resume: false,
+            resume,
             stop: self.stop.clone(),
         };
         let summary = run_case(case, &opts).with_context(|| format!("validation run {label}"))?;
@@ -116,6 +127,21 @@ fn reusable(dir: &Path, case: &Case) -> Option<Summary> {
     let summary: Summary =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
     (old == *case && summary.exit_state == "completed").then_some(summary)
+}
+
+/// Whether `dir` holds an unfinished run of a case equal to `case` with a
+/// snapshot to continue from: no summary (the process was killed) or an
+/// interrupted one. A failed run is not continued; it would fail again.
+fn resumable(dir: &Path, case: &Case) -> bool {
+    let same = case::load_case_file(&dir.join("case.ron")).is_ok_and(|(old, _)| old == *case);
+    let state = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
+        .map(|s| s.exit_state);
+    let first_snapshot = dir
+        .join("snapshots")
+        .join(crate::output::snapshot::snapshot_name(0));
+    same && first_snapshot.is_file() && state.is_none_or(|s| s == "interrupted")
 }
 
 /// Reads a CSV of numbers with a header: (column names, rows).
