@@ -29,7 +29,7 @@ use anyhow::{Context, Result};
 use glam::DVec2;
 use sph_waves::bodies::{ForceLaw, Shape};
 use sph_waves::dispersion::LinearWave;
-use sph_waves::reflection::harmonic_fit;
+use sph_waves::reflection::least_squares3;
 use std::f64::consts::TAU;
 use std::path::Path;
 
@@ -256,7 +256,8 @@ struct BodyFigures {
 }
 
 /// The first-harmonic amplitude and phase `atan2(B, A)` of column `name`
-/// over the report's window, and its mean there.
+/// over the report's window, its mean there (the fit's constant) and its
+/// largest value.
 fn harmonic(dir: &Path, name: &str, r: &WaveReport) -> Result<(f64, f64, f64, f64)> {
     let (h, rows) = read_csv(&dir.join("probes.csv"))?;
     let t = column(&h, &rows, "t")?;
@@ -268,9 +269,10 @@ fn harmonic(dir: &Path, name: &str, r: &WaveReport) -> Result<(f64, f64, f64, f6
         .map(|(t, v)| (*t, *v))
         .unzip();
     let omega = TAU / r.period;
-    let (a, b) = harmonic_fit(&tw, &sw, omega)
-        .with_context(|| format!("{}: too few samples of {name}", dir.display()))?;
-    let mean = sw.iter().sum::<f64>() / sw.len().max(1) as f64;
+    // The fit's constant is the mean, unbiased by a part period in the window.
+    let ([a, b, mean], _) =
+        least_squares3(&tw, &sw, |t| [(omega * t).cos(), (omega * t).sin(), 1.0])
+            .with_context(|| format!("{}: too few samples of {name}", dir.display()))?;
     let peak = sw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Ok((a.hypot(b), b.atan2(a), mean, peak))
 }
@@ -620,6 +622,69 @@ mod tests {
                 Probe::Surface(g) if g.name == "eta_body" && g.x == x_c
             )));
         }
+    }
+
+    #[test]
+    fn the_figures_of_a_prescribed_record_are_recovered() {
+        // An incident wave a_I cos(kx − ωt) and a reflected one a_R cos(kx +
+        // ωt + δ) upstream, a transmitted a_T cos(kx − ωt) downstream, the
+        // roll θ_a cos(ωt − φ), a hull pressure p0 + p_a cos ωt.
+        let f = &BODIES[0];
+        let case = load(f.case);
+        let (wave, _) = wave_of(&case).unwrap();
+        let (k, omega) = (wave.k, wave.omega);
+        let (a_i, a_r, delta, a_t) = (0.03, 0.006, 0.7, 0.024);
+        let (theta, phi) = (0.05, 1.0);
+        let tmp = tempfile::tempdir().unwrap();
+        let text = ron::ser::to_string_pretty(&case, ron::ser::PrettyConfig::default()).unwrap();
+        std::fs::write(tmp.path().join("case.ron"), text).unwrap();
+        let gauges: Vec<(String, f64)> = case
+            .probes
+            .iter()
+            .filter_map(|p| match p {
+                Probe::Surface(g) => Some((g.name.clone(), g.x)),
+                _ => None,
+            })
+            .collect();
+        let mut csv = String::from("t");
+        for (name, _) in &gauges {
+            csv += &format!(",{name}");
+        }
+        csv += ",barge.angle,PG2,PG3\n";
+        let dt = 0.01;
+        for n in 0..=2000 {
+            let t = n as f64 * dt;
+            csv += &format!("{t}");
+            for (name, x) in &gauges {
+                let eta = if name == "eta_down" {
+                    a_t * (k * x - omega * t).cos()
+                } else {
+                    a_i * (k * x - omega * t).cos() + a_r * (k * x + omega * t + delta).cos()
+                };
+                csv += &format!(",{eta}");
+            }
+            let roll = theta * (omega * t - phi).cos();
+            csv += &format!(",{roll},{},{}\n", 250.0 + 40.0 * (omega * t).cos(), 500.0);
+        }
+        std::fs::write(tmp.path().join("probes.csv"), csv).unwrap();
+        // The incident crest at the body: phase k x_c of a_I cos(ωt − k x_c).
+        let x_c = centre(&case, f.body).unwrap().x;
+        let window = WaveOptions {
+            from: Some(10.0),
+            ..WaveOptions::default()
+        };
+        let fig = body_figures(f, &case, tmp.path(), window, (2.0 * a_i, k * x_c)).unwrap();
+        assert_relative_eq!(fig.reflection, a_r / a_i, max_relative = 1e-6);
+        assert_relative_eq!(fig.incident, 2.0 * a_i, max_relative = 1e-6);
+        assert_relative_eq!(fig.transmission, a_t / a_i, max_relative = 1e-6);
+        assert_relative_eq!(fig.rao, theta / (k * a_i), max_relative = 1e-6);
+        let lag = wrap_deg((phi - k * x_c).to_degrees());
+        assert_relative_eq!(fig.lag_deg, lag, epsilon = 1e-4);
+        let (name, mean, amp, peak) = &fig.pressures[0];
+        assert_eq!(name, "PG2");
+        assert_relative_eq!(*mean, 250.0, max_relative = 1e-9);
+        assert_relative_eq!(*amp, 40.0, max_relative = 1e-6);
+        assert_relative_eq!(*peak, 290.0, max_relative = 1e-3);
     }
 
     #[test]
