@@ -70,7 +70,8 @@ const BODIES: [WaveBody; 3] = [
         case: "breakwater-a",
         body: "breakwater",
         roll: false,
-        dx: (Some(0.01), 0.006),
+        // H/dx = 3.7 as the quick barge's 3.6; the draught is 8 spacings.
+        dx: (Some(0.0125), 0.006),
         quick_cuts: &[],
         paper: &[],
     },
