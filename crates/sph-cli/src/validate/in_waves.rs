@@ -496,7 +496,7 @@ fn section_table(
     let x_c = centre(case, f.body).map_or(f64::NAN, |c| c.x);
     let mut md = format!(
         "**{}** ({}, dx = {dx:.4} m, to t = {:.1} s; body centre {:.2} m = {:.2} L from the \
-         paddle; T = {:.2} s, L = {:.3} m, target H = {} mm). Incident H at the body {} mm \
+         paddle; T = {:.2} s, L = {:.3} m, target H = {:.1} mm). Incident H at the body {} mm \
          ({} of the target).\n\n",
         f.case,
         if f.roll { "roll only" } else { "heave only" },
