@@ -8,7 +8,7 @@
 //! they are 0.05–0.45 wavelengths apart, Goda & Suzuki (1976) split the
 //! incident and reflected waves.
 
-use crate::case::{self, Case, Probe};
+use crate::case::{self, Case};
 use crate::validate::{column, read_csv};
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -100,12 +100,8 @@ pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
         window
     );
     let mut surface: Vec<(String, f64)> = case
-        .probes
-        .iter()
-        .filter_map(|p| match p {
-            Probe::Surface(s) => Some((s.name.clone(), s.x)),
-            _ => None,
-        })
+        .surface_gauges()
+        .map(|g| (g.name.clone(), g.x))
         .collect();
     anyhow::ensure!(!surface.is_empty(), "the case has no Surface probes");
     surface.sort_by(|a, b| a.1.total_cmp(&b.1));

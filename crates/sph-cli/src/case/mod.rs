@@ -49,6 +49,16 @@ pub struct Case {
     pub time: TimeCase,
 }
 
+impl Case {
+    /// The free-surface gauges among the probes, in the case's order.
+    pub fn surface_gauges(&self) -> impl Iterator<Item = &SurfaceGauge> {
+        self.probes.iter().filter_map(|p| match p {
+            Probe::Surface(g) => Some(g),
+            _ => None,
+        })
+    }
+}
+
 /// The domain box.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -17,7 +17,7 @@
 //!   the ratio gives it: `m_a/m = (T/T0)² − 1`.
 
 use super::decay::{DampedFit, fit_damped, tail_mean};
-use super::plot::{Axes, Series, line_plot};
+use super::plot::{Series, motion_plot, motion_points};
 use super::report::{Check, checks_table, fmt, table};
 use super::{Runner, Section, Tier, column, read_csv};
 use crate::case::{BodyCase, Case, Domain, Fill, Motion, Probe, SurfaceGauge, TimeCase};
@@ -266,22 +266,14 @@ fn analyse(floater: &Floater, dir: &std::path::Path) -> Result<Analysis> {
         let fy = column(&h, &rows, &format!("{b}.fy"))?;
         let buoyancy = RHO * G * floater.beam * (still - keel0);
         let fit = fit_damped(&t[..early], &angle[..early], omega0);
-        let motion = t
-            .iter()
-            .zip(&angle)
-            .map(|(&t, a)| (t, a.to_degrees()))
-            .collect();
+        let motion = motion_points(&t, &angle, true);
         Ok((tail_mean(&t, &fy, window) / buoyancy, fit, motion))
     } else {
         let y = column(&h, &rows, &format!("{b}.y"))?;
         // The keel moves with the centre of gravity.
         let keel = keel0 + tail_mean(&t, &y, window) - y[0];
         let fit = fit_damped(&t[..early], &y[..early], omega0);
-        let motion = t
-            .iter()
-            .zip(&y)
-            .map(|(&t, yk)| (t, 1e3 * (yk - y[0])))
-            .collect();
+        let motion = motion_points(&t, &y, false);
         Ok(((still - keel) / floater.draft, fit, motion))
     }
 }
@@ -337,15 +329,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         }
         let file = format!("floating_{}.svg", f.case);
         let title = format!("{}: free {} in still water", f.case, mode(f));
-        line_plot(
-            &runner.out.join(&file),
-            &Axes {
-                title: &title,
-                x: "t (s)",
-                y: if f.roll { "roll (deg)" } else { "heave (mm)" },
-            },
-            &series,
-        )?;
+        motion_plot(&runner.out.join(&file), &title, f.roll, &series)?;
         plots += &format!("![{title}]({file}) ");
     }
     let rows: Vec<Vec<String>> = results

@@ -20,7 +20,7 @@
 //! body, and a passive body cannot send on more energy than it receives,
 //! `K_r² + K_t² ≤ 1`.
 
-use super::plot::{Axes, Series, line_plot};
+use super::plot::{Series, motion_plot, motion_points};
 use super::report::{Check, checks_table, fmt, table};
 use super::{Runner, Section, Tier, column, read_csv};
 use crate::case::{Case, Probe, SurfaceGauge};
@@ -225,14 +225,7 @@ fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
 /// has reached the farthest gauge and what the body reflects has come back
 /// to the nearest (at the group speed), and three periods to fit.
 fn quick_end(case: &Case, x_body: f64, wave: &LinearWave) -> f64 {
-    let xs: Vec<f64> = case
-        .probes
-        .iter()
-        .filter_map(|p| match p {
-            Probe::Surface(g) => Some(g.x),
-            _ => None,
-        })
-        .collect();
+    let xs: Vec<f64> = case.surface_gauges().map(|g| g.x).collect();
     let far = xs.iter().copied().fold(0.0, f64::max);
     let near = xs.iter().copied().fold(f64::INFINITY, f64::min);
     let ramp = case.paddle.as_ref().map_or(0.0, |p| p.ramp_periods);
@@ -254,48 +247,26 @@ struct BodyFigures {
     /// Per hull pressure gauge: name, mean (Pa), first-harmonic amplitude
     /// (Pa), peak over the window (Pa).
     pressures: Vec<(String, f64, f64, f64)>,
+    /// The whole record of the motion, for the plot (see `motion_points`).
+    motion: Vec<(f64, f64)>,
 }
 
-/// The first-harmonic amplitude and phase `atan2(B, A)` of column `name`
+/// The first-harmonic amplitude and phase `atan2(B, A)` of the record `s`
 /// over the report's window, its mean there (the fit's constant) and its
-/// largest value.
-fn harmonic(dir: &Path, name: &str, r: &WaveReport) -> Result<(f64, f64, f64, f64)> {
-    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
-    let t = column(&h, &rows, "t")?;
-    let s = column(&h, &rows, name)?;
+/// largest value. `None` with too few samples in the window.
+fn harmonic(t: &[f64], s: &[f64], r: &WaveReport) -> Option<(f64, f64, f64, f64)> {
     let (tw, sw): (Vec<f64>, Vec<f64>) = t
         .iter()
-        .zip(&s)
+        .zip(s)
         .filter(|(t, v)| **t >= r.window.0 && **t <= r.window.1 && v.is_finite())
         .map(|(t, v)| (*t, *v))
         .unzip();
     let omega = TAU / r.period;
     // The fit's constant is the mean, unbiased by a part period in the window.
     let ([a, b, mean], _) =
-        least_squares3(&tw, &sw, |t| [(omega * t).cos(), (omega * t).sin(), 1.0])
-            .with_context(|| format!("{}: too few samples of {name}", dir.display()))?;
+        least_squares3(&tw, &sw, |t| [(omega * t).cos(), (omega * t).sin(), 1.0])?;
     let peak = sw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Ok((a.hypot(b), b.atan2(a), mean, peak))
-}
-
-/// The body's roll in degrees, or its heave in mm from the start, against t.
-fn motion_of(f: &WaveBody, dir: &Path) -> Result<Vec<(f64, f64)>> {
-    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
-    let t = column(&h, &rows, "t")?;
-    Ok(if f.roll {
-        let a = column(&h, &rows, &format!("{}.angle", f.body))?;
-        t.into_iter()
-            .zip(a)
-            .map(|(t, a)| (t, a.to_degrees()))
-            .collect()
-    } else {
-        let y = column(&h, &rows, &format!("{}.y", f.body))?;
-        let y0 = y.first().copied().unwrap_or(0.0);
-        t.into_iter()
-            .zip(y)
-            .map(|(t, y)| (t, 1e3 * (y - y0)))
-            .collect()
-    })
+    Some((a.hypot(b), b.atan2(a), mean, peak))
 }
 
 /// Wraps an angle to (−180°, 180°].
@@ -339,12 +310,18 @@ fn body_figures(
         .reflection
         .context("no reflection from the upstream pair")?;
     let transmission = gauge(&r, "eta_down")?.height / incident;
-    let column_name = if f.roll {
+    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
+    let t = column(&h, &rows, "t")?;
+    let fit = |s: &[f64], name: &str| {
+        harmonic(&t, s, &r).with_context(|| format!("{}: too few samples of {name}", dir.display()))
+    };
+    let motion_column = if f.roll {
         format!("{}.angle", f.body)
     } else {
         format!("{}.y", f.body)
     };
-    let (amp, phase, _, _) = harmonic(dir, &column_name, &r)?;
+    let motion = column(&h, &rows, &motion_column)?;
+    let (amp, phase, _, _) = fit(&motion, &motion_column)?;
     let a_i = 0.5 * incident_at_body.0;
     let rao = if f.roll { amp / (k * a_i) } else { amp / a_i };
     // η = R cos(ωt − φ): a larger φ is later.
@@ -352,7 +329,7 @@ fn body_figures(
     let mut pressures = Vec::new();
     for p in &case.probes {
         if let Probe::Pressure { name, .. } = p {
-            let (amp, _, mean, peak) = harmonic(dir, name, &r)?;
+            let (amp, _, mean, peak) = fit(&column(&h, &rows, name)?, name)?;
             pressures.push((name.clone(), mean, amp, peak));
         }
     }
@@ -363,6 +340,7 @@ fn body_figures(
         reflection,
         transmission,
         pressures,
+        motion: motion_points(&t, &motion, f.roll),
     })
 }
 
@@ -430,7 +408,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
             let (dir, _) = runner.run(&format!("{}-{law}-{dx}", f.case), &case)?;
             let fig = body_figures(f, &case, &dir, window, incident_at_body)?;
-            series.push(Series::line(law, motion_of(f, &dir)?));
+            series.push(Series::line(law, fig.motion.clone()));
             checks.push(Check::at_most(
                 format!("{} ({law}): K_r² + K_t²", f.case),
                 fig.reflection.powi(2) + fig.transmission.powi(2),
@@ -465,15 +443,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             f.case,
             if f.roll { "roll" } else { "heave" }
         );
-        line_plot(
-            &runner.out.join(&file),
-            &Axes {
-                title: &title,
-                x: "t (s)",
-                y: if f.roll { "roll (deg)" } else { "heave (mm)" },
-            },
-            &series,
-        )?;
+        motion_plot(&runner.out.join(&file), &title, f.roll, &series)?;
         md += &format!("![{title}]({file})\n\n");
     }
     md += &checks_table(&checks);
@@ -582,15 +552,7 @@ mod tests {
         // the upstream pair does not move.
         let shift = |c: &Case| centre(c, "barge").unwrap().x;
         assert_relative_eq!(shift(&c) - shift(&q), 1.0, epsilon = 1e-12);
-        let xs = |c: &Case| -> Vec<f64> {
-            c.probes
-                .iter()
-                .filter_map(|p| match p {
-                    Probe::Surface(g) => Some(g.x),
-                    _ => None,
-                })
-                .collect()
-        };
+        let xs = |c: &Case| -> Vec<f64> { c.surface_gauges().map(|g| g.x).collect() };
         let (a, b) = (xs(&c), xs(&q));
         assert_eq!(&a[..2], &b[..2]);
         for k in 2..4 {
@@ -640,12 +602,8 @@ mod tests {
         let text = ron::ser::to_string_pretty(&case, ron::ser::PrettyConfig::default()).unwrap();
         std::fs::write(tmp.path().join("case.ron"), text).unwrap();
         let gauges: Vec<(String, f64)> = case
-            .probes
-            .iter()
-            .filter_map(|p| match p {
-                Probe::Surface(g) => Some((g.name.clone(), g.x)),
-                _ => None,
-            })
+            .surface_gauges()
+            .map(|g| (g.name.clone(), g.x))
             .collect();
         let mut csv = String::from("t");
         for (name, _) in &gauges {

@@ -115,3 +115,26 @@ pub fn line_plot(path: &Path, axes: &Axes<'_>, series: &[Series]) -> Result<()> 
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+/// A floating body's motion for a plot: roll in degrees, or heave in mm
+/// from its first sample, against t.
+pub fn motion_points(t: &[f64], s: &[f64], roll: bool) -> Vec<(f64, f64)> {
+    let s0 = s.first().copied().unwrap_or(0.0);
+    t.iter()
+        .zip(s)
+        .map(|(&t, &v)| (t, if roll { v.to_degrees() } else { 1e3 * (v - s0) }))
+        .collect()
+}
+
+/// Plots floating bodies' motions (see [`motion_points`]) into `path`.
+pub fn motion_plot(path: &Path, title: &str, roll: bool, series: &[Series]) -> Result<()> {
+    line_plot(
+        path,
+        &Axes {
+            title,
+            x: "t (s)",
+            y: if roll { "roll (deg)" } else { "heave (mm)" },
+        },
+        series,
+    )
+}
