@@ -85,18 +85,35 @@ pub struct LaneGeometry {
     pub gx: [f64; LANES],
     /// `∇_i W_ij`, y.
     pub gy: [f64; LANES],
+    /// `1/d_ij` of the caller's denominator `d_ij` (see [`LaneGeometry::new`]),
+    /// 0 for a pair at `r = 0`.
+    pub inv_d: [f64; LANES],
 }
+
+/// Below this separation a pair counts as `r = 0` in the shared division:
+/// far below any particle spacing, and far enough above the smallest `f64`
+/// that `r d` cannot underflow.
+const R_FLOOR: f64 = 1e-150;
 
 impl LaneGeometry {
     /// Separations, kernel values and gradients of `pos` against `b`'s
-    /// lanes, both wrapped into `bbox`. Every loop here has the same control
-    /// flow in every lane, so each compiles to vector instructions.
+    /// lanes, both wrapped into `bbox`, and the inverse of the caller's
+    /// positive denominator `denominator(lane, r²)`. Every loop here has the
+    /// same control flow in every lane, so each compiles to vector
+    /// instructions.
+    ///
+    /// The gradient needs `1/r` and the caller `1/d`; both come from one
+    /// division, `1/(r d)`, multiplied back by `d` and by `r` (the pair loop
+    /// is bound by its divisions). At `r = 0`, a self-pair, the gradient and
+    /// `1/d` are 0; every pair term that uses `1/d` there also has a factor
+    /// `r_ij · ∇W = 0`, so this changes none of them.
     #[inline(always)]
     pub fn new<K: Kernel>(
         kernel: &K,
         bbox: &GridBox,
         pos: glam::DVec2,
         b: &NeighbourLanes,
+        denominator: impl Fn(usize, f64) -> f64,
     ) -> Self {
         let mut g = LaneGeometry {
             rx: [0.0; LANES],
@@ -105,6 +122,7 @@ impl LaneGeometry {
             w: [0.0; LANES],
             gx: [0.0; LANES],
             gy: [0.0; LANES],
+            inv_d: [0.0; LANES],
         };
         for l in 0..LANES {
             g.rx[l] = pos.x - b.x[l];
@@ -121,12 +139,15 @@ impl LaneGeometry {
             let r2 = g.rx[l] * g.rx[l] + g.ry[l] * g.ry[l];
             let r = r2.sqrt();
             let (w, dw) = kernel.value_and_derivative(r);
+            let d = denominator(l, r2);
+            let inv_rd = 1.0 / (r.max(R_FLOOR) * d);
             // ∇W = r_ij (dW/dr)/r, zero for a self-pair.
-            let f = if r > 0.0 { dw / r } else { 0.0 };
+            let f = if r > 0.0 { dw * (inv_rd * d) } else { 0.0 };
             g.r2[l] = r2;
             g.w[l] = w;
             g.gx[l] = g.rx[l] * f;
             g.gy[l] = g.ry[l] * f;
+            g.inv_d[l] = inv_rd * r;
         }
         g
     }

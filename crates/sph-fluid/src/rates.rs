@@ -249,7 +249,9 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
         let mut acc_rho = [0.0; LANES];
         for chunk in list.neighbours(i).chunks(LANES) {
             let b = NeighbourLanes::gather(packed, chunk, i as u32);
-            let g = LaneGeometry::new(&kernel, bbox, a.pos, &b);
+            let g = LaneGeometry::new(&kernel, bbox, a.pos, &b, |l, r2| {
+                visc.denominator(a.rho, b.rho[l], r2)
+            });
             let mut artificial = [0.0; LANES];
             if c.artificial {
                 let n = if N > 0 { N as i32 } else { c.n };
@@ -264,15 +266,18 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
                 let u_ij = DVec2::new(a.vel.x - b.vx[l], a.vel.y - b.vy[l]);
                 let m_j = b.mass[l];
                 let acc = pressure_pair(m_j, a.p_rho2, b.p_rho2[l], artificial[l], grad_w)
-                    + visc.pair(&ViscousPair {
-                        m_j,
-                        rho_i: a.rho,
-                        rho_j: b.rho[l],
-                        r_ij,
-                        r2: g.r2[l],
-                        u_ij,
-                        grad_w,
-                    });
+                    + visc.pair_with_inverse(
+                        &ViscousPair {
+                            m_j,
+                            rho_i: a.rho,
+                            rho_j: b.rho[l],
+                            r_ij,
+                            r2: g.r2[l],
+                            u_ij,
+                            grad_w,
+                        },
+                        g.inv_d[l],
+                    );
                 acc_x[l] += acc.x;
                 acc_y[l] += acc.y;
                 acc_rho[l] += continuity_pair(m_j, u_ij, grad_w);

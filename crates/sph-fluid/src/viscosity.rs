@@ -24,8 +24,21 @@ pub struct ViscousPair {
 /// A viscous acceleration law, evaluated pair by pair. Implementations are
 /// small `Copy` values, so the evaluation loop is generic over them.
 pub trait ViscousTerm: Copy + Send + Sync {
+    /// The one quantity the law divides by, so that a caller can fold the
+    /// division into another one (the fluid pair loop shares it with `1/r`).
+    /// Positive for every pair (it includes `η²`).
+    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64;
+
+    /// `j`'s contribution to the viscous acceleration of `i`, given
+    /// `inv_denominator = 1/denominator(ρ_i, ρ_j, r²)`.
+    fn pair_with_inverse(&self, pair: &ViscousPair, inv_denominator: f64) -> DVec2;
+
     /// `j`'s contribution to the viscous acceleration of `i`.
-    fn pair(&self, pair: &ViscousPair) -> DVec2;
+    #[inline]
+    fn pair(&self, p: &ViscousPair) -> DVec2 {
+        let d = self.denominator(p.rho_i, p.rho_j, p.r2);
+        self.pair_with_inverse(p, 1.0 / d)
+    }
 }
 
 /// Lo & Shao (2002), the paper's Eq. 10, with `μ = ρν`:
@@ -49,14 +62,18 @@ impl LoShao {
 }
 
 impl ViscousTerm for LoShao {
+    /// `(ρ_i + ρ_j)² (r_ij² + η²)`.
     #[inline]
-    fn pair(&self, p: &ViscousPair) -> DVec2 {
+    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64 {
+        let rho_sum = rho_i + rho_j;
+        rho_sum * rho_sum * (r2 + self.eta2)
+    }
+
+    #[inline]
+    fn pair_with_inverse(&self, p: &ViscousPair, inv_denominator: f64) -> DVec2 {
         let mu_i = p.rho_i * self.nu;
         let mu_j = p.rho_j * self.nu;
-        let rho_sum = p.rho_i + p.rho_j;
-        // One division per pair (the pair loop is bound by them).
-        let coeff = p.m_j * 4.0 * (mu_i + mu_j) * p.r_ij.dot(p.grad_w)
-            / (rho_sum * rho_sum * (p.r2 + self.eta2));
+        let coeff = p.m_j * 4.0 * (mu_i + mu_j) * p.r_ij.dot(p.grad_w) * inv_denominator;
         p.u_ij * coeff
     }
 }
@@ -89,14 +106,19 @@ impl ArtificialViscosity {
 }
 
 impl ViscousTerm for ArtificialViscosity {
+    /// `(r_ij² + η²) ρ̄_ij`, with `ρ̄_ij = (ρ_i + ρ_j)/2`.
     #[inline]
-    fn pair(&self, p: &ViscousPair) -> DVec2 {
+    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64 {
+        (r2 + self.eta2) * (0.5 * (rho_i + rho_j))
+    }
+
+    #[inline]
+    fn pair_with_inverse(&self, p: &ViscousPair, inv_denominator: f64) -> DVec2 {
         let ur = p.u_ij.dot(p.r_ij);
         if ur >= 0.0 {
             return DVec2::ZERO;
         }
-        let mu = self.h * ur / (p.r2 + self.eta2);
-        let pi_ij = -self.alpha * self.c0 * mu / (0.5 * (p.rho_i + p.rho_j));
+        let pi_ij = -self.alpha * self.c0 * self.h * ur * inv_denominator;
         p.grad_w * (-p.m_j * pi_ij)
     }
 }
