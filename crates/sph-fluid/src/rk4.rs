@@ -174,9 +174,20 @@ impl Solver {
 impl Rk4Buffers {
     fn save(&mut self, pos: &[DVec2], vel: &[DVec2], rho: &[f64], coupling: &dyn Coupling) {
         let n = pos.len();
-        copy_into(&mut self.pos0, pos);
-        copy_into(&mut self.vel0, vel);
-        copy_into(&mut self.rho0, rho);
+        self.pos0.resize(n, DVec2::ZERO);
+        self.vel0.resize(n, DVec2::ZERO);
+        self.rho0.resize(n, 0.0);
+        // One parallel pass (a serial copy of the state is a few per cent of
+        // a step on two threads).
+        (&mut self.pos0, &mut self.vel0, &mut self.rho0)
+            .into_par_iter()
+            .zip((pos, vel, rho).into_par_iter())
+            .with_min_len(1024)
+            .for_each(|((p0, v0, r0), (p, v, r))| {
+                *p0 = *p;
+                *v0 = *v;
+                *r0 = *r;
+            });
         self.sum_pos.resize(n, DVec2::ZERO);
         self.sum_vel.resize(n, DVec2::ZERO);
         self.sum_rho.resize(n, 0.0);
@@ -188,9 +199,4 @@ impl Rk4Buffers {
         self.ode_rates.resize(m, 0.0);
         self.sum_ode.resize(m, 0.0);
     }
-}
-
-fn copy_into<T: Copy>(dst: &mut Vec<T>, src: &[T]) {
-    dst.clear();
-    dst.extend_from_slice(src);
 }

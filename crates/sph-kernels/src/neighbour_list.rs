@@ -20,6 +20,16 @@ pub struct NeighbourList {
     radius: f64,
     offsets: Vec<u32>,
     indices: Vec<u32>,
+    /// Each block's counts and neighbours, kept between rebuilds so that a
+    /// rebuild allocates nothing once the sizes have settled.
+    blocks: Vec<BlockList>,
+}
+
+/// The neighbours found for one block of [`BLOCK`] particles.
+#[derive(Debug, Clone, Default)]
+struct BlockList {
+    counts: Vec<u32>,
+    found: Vec<u32>,
 }
 
 impl NeighbourList {
@@ -59,39 +69,59 @@ impl NeighbourList {
         self.radius = radius;
         let r2_max = radius * radius;
         let bbox = grid.bbox();
-        let blocks: Vec<(Vec<u32>, Vec<u32>)> = positions
+        let nblocks = positions.len().div_ceil(BLOCK);
+        self.blocks.resize_with(nblocks, BlockList::default);
+        positions
             .par_chunks(BLOCK)
+            .zip(self.blocks.par_iter_mut())
             .enumerate()
-            .map(|(b, chunk)| {
-                let mut counts = Vec::with_capacity(chunk.len());
-                let mut found = Vec::with_capacity(chunk.len() * 24);
+            .for_each(|(b, (chunk, block))| {
+                block.counts.clear();
+                block.found.clear();
                 for (k, &pi) in chunk.iter().enumerate() {
                     let i = (b * BLOCK + k) as u32;
-                    let before = found.len();
-                    collect_neighbours(grid, bbox, positions, i, pi, r2_max, &mut found);
-                    counts.push((found.len() - before) as u32);
+                    let before = block.found.len();
+                    collect_neighbours(grid, bbox, positions, i, pi, r2_max, &mut block.found);
+                    block.counts.push((block.found.len() - before) as u32);
                 }
-                (counts, found)
-            })
-            .collect();
+            });
 
-        let total: usize = blocks.iter().map(|(_, f)| f.len()).sum();
+        let total: usize = self.blocks.iter().map(|b| b.found.len()).sum();
         if total >= u32::MAX as usize {
             return Err(NeighbourError::TooManyParticles(total));
         }
-        self.offsets.clear();
-        self.offsets.reserve(positions.len() + 1);
-        self.offsets.push(0);
-        self.indices.clear();
-        self.indices.reserve(total);
-        let mut running = 0u32;
-        for (counts, found) in &blocks {
-            for &c in counts {
-                running += c;
-                self.offsets.push(running);
-            }
-            self.indices.extend_from_slice(found);
+        // Concatenate in parallel: each block writes its own slices of the
+        // CSR arrays (growing them writes only the new tail).
+        self.offsets.resize(positions.len() + 1, 0);
+        self.indices.resize(total, 0);
+        self.offsets[0] = 0;
+        let mut offset_slices = Vec::with_capacity(nblocks);
+        let mut index_slices = Vec::with_capacity(nblocks);
+        let mut starts = Vec::with_capacity(nblocks);
+        let (mut offsets_rest, mut indices_rest) = (&mut self.offsets[1..], &mut self.indices[..]);
+        let mut start = 0u32;
+        for block in &self.blocks {
+            let (o, o_rest) = offsets_rest.split_at_mut(block.counts.len());
+            let (ix, ix_rest) = indices_rest.split_at_mut(block.found.len());
+            offset_slices.push(o);
+            index_slices.push(ix);
+            starts.push(start);
+            start += block.found.len() as u32;
+            (offsets_rest, indices_rest) = (o_rest, ix_rest);
         }
+        self.blocks
+            .par_iter()
+            .zip(offset_slices)
+            .zip(index_slices)
+            .zip(starts)
+            .for_each(|(((block, offsets), indices), start)| {
+                let mut running = start;
+                for (o, &c) in offsets.iter_mut().zip(&block.counts) {
+                    running += c;
+                    *o = running;
+                }
+                indices.copy_from_slice(&block.found);
+            });
         Ok(())
     }
 
