@@ -138,8 +138,11 @@ fn layer_points(spec: &BodySpec, closed: bool, dx: f64, ds: f64) -> Result<Vec<D
 }
 
 /// Solid particles per [`SolidChunk`]: enough work per task for the threads,
-/// few enough that the chunks spread over them.
-const CHUNK: usize = 128;
+/// few enough that the chunks spread over them. Only the wetted part of a
+/// wall has work, often a few hundred particles in a row: with 128 a chunk,
+/// the 10k dam break's solid–fluid pass ran no faster on two threads than on
+/// one; with 32 it runs 1.7 times faster.
+const CHUNK: usize = 32;
 
 /// One chunk of one body's solid particles and what an evaluation gives it:
 /// each particle's force from the fluid, and the accelerations the chunk
@@ -455,7 +458,8 @@ impl Bodies {
         chunks: &mut [SolidChunk],
     ) {
         let (beta, dx, g) = (self.settings.beta, stage.settings.dx, self.gravity);
-        chunks.par_iter_mut().for_each(|chunk| {
+        // One task per chunk: their work differs by orders of magnitude.
+        chunks.par_iter_mut().with_max_len(1).for_each(|chunk| {
             let alpha = self.alphas[chunk.body];
             match self.bodies[chunk.body].force_law {
                 ForceLaw::Unmodified => self.interact_chunk(
