@@ -54,6 +54,7 @@ pub fn time_steps(
     for _ in 0..steps {
         solver.step(coupling).context("timed step")?;
     }
+
     Ok((
         solver.clock().evaluations - before,
         start.elapsed().as_secs_f64(),
@@ -95,6 +96,81 @@ pub fn format_bench(r: &BenchResult) -> String {
     )
 }
 
+/// The median throughput of repeated runs at one thread count.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct BenchMedian {
+    /// Worker threads.
+    pub threads: usize,
+    /// Each run's particle-evaluations per second, in run order.
+    pub runs: Vec<f64>,
+    /// Their median.
+    pub median: f64,
+    /// `median / (threads × the 1-thread median)`, when 1 thread was timed too.
+    pub parallel_efficiency: Option<f64>,
+}
+
+/// Groups `results` by thread count (in order of first appearance) and takes
+/// each group's median throughput.
+pub fn summarise(results: &[BenchResult]) -> Vec<BenchMedian> {
+    let mut groups: Vec<BenchMedian> = Vec::new();
+    for r in results {
+        let rate = r.particle_evaluations_per_second;
+        match groups.iter_mut().find(|g| g.threads == r.threads) {
+            Some(g) => g.runs.push(rate),
+            None => groups.push(BenchMedian {
+                threads: r.threads,
+                runs: vec![rate],
+                median: 0.0,
+                parallel_efficiency: None,
+            }),
+        }
+    }
+    for g in &mut groups {
+        g.median = median(&g.runs);
+    }
+    let one = groups.iter().find(|g| g.threads == 1).map(|g| g.median);
+    for g in &mut groups {
+        g.parallel_efficiency = one.map(|m1| g.median / (g.threads as f64 * m1));
+    }
+    groups
+}
+
+/// The median of `values` (the mean of the middle two for an even count).
+fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The medians as the lines `sph-cli bench --repeat` prints last.
+pub fn format_summary(medians: &[BenchMedian]) -> String {
+    let mut out = String::from(
+        "medians
+",
+    );
+    for g in medians {
+        let runs: Vec<String> = g.runs.iter().map(|r| format!("{r:.3e}")).collect();
+        out += &format!(
+            "  {} thread(s): {:.3e} particle-evaluations/s (runs {})",
+            g.threads,
+            g.median,
+            runs.join(", ")
+        );
+        if let Some(e) = g.parallel_efficiency.filter(|_| g.threads > 1) {
+            out += &format!(", parallel efficiency {:.1}%", 100.0 * e);
+        }
+        out += "\n";
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,5 +186,41 @@ mod tests {
         assert_eq!((r.steps, r.evaluations), (3, 12));
         assert!(r.wall_seconds > 0.0 && r.particle_evaluations_per_second.is_finite());
         assert!(bench(&c, 0).is_err());
+    }
+
+    fn result(threads: usize, rate: f64) -> BenchResult {
+        BenchResult {
+            case: "x".into(),
+            fluid_particles: 1,
+            boundary_particles: 0,
+            steps: 1,
+            evaluations: 4,
+            wall_seconds: 1.0,
+            particle_evaluations_per_second: rate,
+            threads,
+        }
+    }
+
+    #[test]
+    fn medians_group_by_thread_count_and_give_the_efficiency() {
+        let runs = [
+            result(1, 5.0),
+            result(2, 9.0),
+            result(1, 4.0),
+            result(2, 8.0),
+            result(1, 6.0),
+            result(2, 10.0),
+            result(2, 12.0),
+        ];
+        let s = summarise(&runs);
+        assert_eq!(s.len(), 2);
+        assert_eq!((s[0].threads, s[0].median), (1, 5.0));
+        // Even count: the mean of the middle two of 8, 9, 10, 12.
+        assert_eq!((s[1].threads, s[1].median), (2, 9.5));
+        assert_eq!(s[1].runs, vec![9.0, 8.0, 10.0, 12.0]);
+        assert_eq!(s[1].parallel_efficiency, Some(0.95));
+        assert_eq!(s[0].parallel_efficiency, Some(1.0));
+        // Without a 1-thread run there is no efficiency.
+        assert_eq!(summarise(&runs[1..2])[0].parallel_efficiency, None);
     }
 }

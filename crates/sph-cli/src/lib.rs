@@ -63,9 +63,15 @@ struct BenchArgs {
     /// Timed steps.
     #[arg(long, default_value_t = 50)]
     steps: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    threads: Option<usize>,
+    /// Worker threads (default: all cores); a list such as `1,2` times each
+    /// thread count in turn.
+    #[arg(long, value_delimiter = ',')]
+    threads: Vec<usize>,
+    /// Repeat the measurement this many times (each thread count in turn,
+    /// every repeat from a freshly built case) and report the medians: on a
+    /// shared machine single runs vary by 10% or more.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
     /// Also print the result as JSON.
     #[arg(long)]
     json: bool,
@@ -238,10 +244,31 @@ where
                 t_end: None,
                 set: args.set,
             })?;
-            let result = in_pool(args.threads, || bench::bench(&case, args.steps))?;
-            print!("{}", bench::format_bench(&result));
+            anyhow::ensure!(args.repeat > 0, "--repeat must be at least 1");
+            anyhow::ensure!(
+                args.threads.iter().all(|&t| t > 0),
+                "--threads must be at least 1"
+            );
+            let pools: Vec<Option<usize>> = if args.threads.is_empty() {
+                vec![None]
+            } else {
+                args.threads.iter().map(|&t| Some(t)).collect()
+            };
+            let mut results = Vec::new();
+            for _ in 0..args.repeat {
+                for &threads in &pools {
+                    let result = in_pool(threads, || bench::bench(&case, args.steps))?;
+                    print!("{}", bench::format_bench(&result));
+                    results.push(result);
+                }
+            }
+            let summary = bench::summarise(&results);
+            if results.len() > 1 {
+                print!("{}", bench::format_summary(&summary));
+            }
             if args.json {
-                println!("{}", serde_json::to_string_pretty(&result)?);
+                let json = serde_json::json!({ "runs": results, "medians": summary });
+                println!("{}", serde_json::to_string_pretty(&json)?);
             }
             Ok(())
         }
