@@ -33,6 +33,18 @@ impl NeighbourCache {
         self.fresh && self.tracker.is_valid(positions, self.grid.bbox())
     }
 
+    /// [`NeighbourCache::is_valid`] for the largest displacement since the
+    /// last build, computed by the caller against [`NeighbourCache::reference`]
+    /// (∞ when unknown).
+    pub fn is_valid_after(&self, max_displacement: f64) -> bool {
+        self.fresh && self.tracker.allows(max_displacement)
+    }
+
+    /// The positions of the last build (empty before the first).
+    pub fn reference(&self) -> &[DVec2] {
+        self.tracker.reference()
+    }
+
     /// Rebuilds the grid and the list at `positions`.
     pub fn rebuild(&mut self, positions: &[DVec2]) -> Result<(), NeighbourError> {
         self.fresh = false;

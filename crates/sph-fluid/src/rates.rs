@@ -81,18 +81,33 @@ impl PressureFields {
             .enumerate()
             .with_min_len(1024)
             .for_each(|(i, (p, packed))| {
-                let rho = rho[i];
-                *p = eos.pressure(rho);
-                *packed = PairInput {
-                    pos: pos[i],
-                    vel: vel[i],
-                    rho,
-                    mass: mass[i],
-                    p_rho2: (*p + p_b) / (rho * rho),
-                    r_art: artificial_pressure_coefficient(*p, rho, ap),
-                };
+                (*p, *packed) = pack_particle(pos[i], vel[i], rho[i], mass[i], eos, ap, p_b);
             });
     }
+}
+
+/// One particle's pressure (Eq. 9) and pair-loop inputs, with the
+/// background pressure `p_b`.
+#[inline]
+pub fn pack_particle(
+    pos: DVec2,
+    vel: DVec2,
+    rho: f64,
+    mass: f64,
+    eos: &Tait,
+    ap: &crate::ArtificialPressure,
+    p_b: f64,
+) -> (f64, PairInput) {
+    let p = eos.pressure(rho);
+    let packed = PairInput {
+        pos,
+        vel,
+        rho,
+        mass,
+        p_rho2: (p + p_b) / (rho * rho),
+        r_art: artificial_pressure_coefficient(p, rho, ap),
+    };
+    (p, packed)
 }
 
 /// Constants of one evaluation, shared by all pairs.

@@ -2,6 +2,7 @@
 
 use crate::FluidError;
 use crate::hooks::Coupling;
+use crate::rates::{PairInput, pack_particle};
 use crate::solver::Solver;
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
@@ -11,6 +12,19 @@ use rayon::prelude::*;
 const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
 /// Where each stage sits in the step, as a fraction of `dt`.
 const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+
+/// One particle's state and running sums, as the stage update writes them.
+type StageState<'a> = (
+    &'a mut DVec2,
+    &'a mut DVec2,
+    &'a mut f64,
+    &'a mut DVec2,
+    &'a mut DVec2,
+    &'a mut f64,
+);
+
+/// One particle's start-of-step state and current rates.
+type StageRates<'a> = (&'a DVec2, &'a DVec2, &'a f64, &'a DVec2, &'a f64);
 
 /// The state at the start of the step and the running weighted sum of the
 /// stage derivatives.
@@ -64,7 +78,7 @@ impl Solver {
             } else {
                 0.0
             };
-            self.accumulate_and_advance(&mut b, w, a, stage == 0);
+            self.accumulate_and_advance(&mut b, w, a, stage == 0, stage < 3);
             if stage < 3 {
                 for k in 0..b.ode.len() {
                     b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
@@ -110,38 +124,83 @@ impl Solver {
 
     /// Adds `w k` to the running sums and sets the state to `y0 + a k`,
     /// where `k` is the current stage's (velocity, acceleration, density rate).
-    fn accumulate_and_advance(&mut self, b: &mut Rk4Buffers, w: f64, a: f64, first: bool) {
+    ///
+    /// Before stages 1–3 (`prepare`) the same pass also evaluates the
+    /// equation of state and packs the pair loop's inputs for the new state,
+    /// and measures the largest displacement since the neighbour build, so
+    /// the next evaluation reads the particles once instead of three times.
+    fn accumulate_and_advance(
+        &mut self,
+        b: &mut Rk4Buffers,
+        w: f64,
+        a: f64,
+        first: bool,
+        prepare: bool,
+    ) {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let r = &self.rates;
-        (
+        let advance = |(pos, vel, rho, s_pos, s_vel, s_rho): StageState<'_>,
+                       (pos0, vel0, rho0, dvel, drho): StageRates<'_>| {
+            let k_pos = *vel;
+            if first {
+                *s_pos = w * k_pos;
+                *s_vel = w * *dvel;
+                *s_rho = w * *drho;
+            } else {
+                *s_pos += w * k_pos;
+                *s_vel += w * *dvel;
+                *s_rho += w * *drho;
+            }
+            *pos = bbox.wrap(*pos0 + a * k_pos);
+            *vel = *vel0 + a * *dvel;
+            *rho = *rho0 + a * *drho;
+            (*pos, *vel, *rho)
+        };
+        let state = (
             &mut p.pos,
             &mut p.vel,
             &mut p.rho,
             &mut b.sum_pos,
             &mut b.sum_vel,
             &mut b.sum_rho,
-        )
-            .into_par_iter()
-            .zip((&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho).into_par_iter())
-            .with_min_len(1024)
-            .for_each(
-                |((pos, vel, rho, s_pos, s_vel, s_rho), (pos0, vel0, rho0, dvel, drho))| {
-                    let k_pos = *vel;
-                    if first {
-                        *s_pos = w * k_pos;
-                        *s_vel = w * *dvel;
-                        *s_rho = w * *drho;
-                    } else {
-                        *s_pos += w * k_pos;
-                        *s_vel += w * *dvel;
-                        *s_rho += w * *drho;
-                    }
-                    *pos = bbox.wrap(*pos0 + a * k_pos);
-                    *vel = *vel0 + a * *dvel;
-                    *rho = *rho0 + a * *drho;
-                },
-            );
+        );
+        let start = (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho);
+        let reference = self.neighbours.reference();
+        self.prepared = None;
+        if !prepare || reference.len() != p.mass.len() {
+            state
+                .into_par_iter()
+                .zip(start.into_par_iter())
+                .with_min_len(1024)
+                .for_each(|(s, k)| {
+                    advance(s, k);
+                });
+        } else {
+            let (eos, settings) = (&self.eos, &self.settings);
+            let (ap, p_b) = (&settings.artificial_pressure, settings.background_pressure);
+            let n = p.mass.len();
+            let pf = &mut self.pressure;
+            pf.p.resize(n, 0.0);
+            pf.packed.resize(n, PairInput::default());
+            let extra = (&mut pf.p, &mut pf.packed, &p.mass, reference);
+            let (max2, nan) = state
+                .into_par_iter()
+                .zip(start.into_par_iter())
+                .zip(extra.into_par_iter())
+                .with_min_len(1024)
+                .fold(
+                    || (0.0f64, false),
+                    |(max2, nan), ((s, k), (pressure, packed, &mass, &x_ref))| {
+                        let (x, v, rho) = advance(s, k);
+                        (*pressure, *packed) = pack_particle(x, v, rho, mass, eos, ap, p_b);
+                        let d2 = bbox.min_image(x - x_ref).length_squared();
+                        (if d2 > max2 { d2 } else { max2 }, nan | d2.is_nan())
+                    },
+                )
+                .reduce(|| (0.0, false), |x, y| (x.0.max(y.0), x.1 | y.1));
+            self.prepared = Some(if nan { f64::INFINITY } else { max2.sqrt() });
+        }
         for k in 0..b.ode_rates.len() {
             let term = w * b.ode_rates[k];
             b.sum_ode[k] = if first { term } else { b.sum_ode[k] + term };

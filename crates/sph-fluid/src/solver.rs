@@ -40,6 +40,10 @@ pub struct Solver {
     pub(crate) last_step: Option<TimeStep>,
     density_scratch: Vec<f64>,
     shift_scratch: Vec<DVec2>,
+    /// Set by the RK4 stage update when it has already packed the pressure
+    /// fields of the new state, to the largest displacement since the
+    /// neighbour build it measured; taken by the next evaluation.
+    pub(crate) prepared: Option<f64>,
     /// Positions were handed out mutably and may lie outside a periodic box.
     unwrapped: bool,
 }
@@ -73,6 +77,7 @@ impl Solver {
             last_step: None,
             density_scratch: Vec::new(),
             shift_scratch: Vec::new(),
+            prepared: None,
             unwrapped: false,
         })
     }
@@ -139,12 +144,23 @@ impl Solver {
         coupling: &mut dyn Coupling,
         ode_rates: &mut [f64],
     ) -> Result<(), FluidError> {
-        // Stage 0 evaluates the positions `step` has just checked.
-        if stage > 0 && !self.neighbours.is_valid(&self.particles.pos) {
-            self.rebuild_neighbours()?;
+        // Stage 0 evaluates the positions `step` has just checked; before
+        // the others the stage update may have done the skin check and the
+        // equation of state already.
+        let prepared = self.prepared.take().filter(|_| stage > 0);
+        if stage > 0 {
+            let valid = match prepared {
+                Some(max_displacement) => self.neighbours.is_valid_after(max_displacement),
+                None => self.neighbours.is_valid(&self.particles.pos),
+            };
+            if !valid {
+                self.rebuild_neighbours()?;
+            }
         }
-        self.pressure
-            .update(&self.particles, &self.eos, &self.settings);
+        if prepared.is_none() {
+            self.pressure
+                .update(&self.particles, &self.eos, &self.settings);
+        }
         evaluate_fluid_rates(
             &self.settings,
             &self.particles,

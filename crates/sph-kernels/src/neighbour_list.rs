@@ -213,8 +213,17 @@ impl SkinTracker {
 
     /// Records the positions at which the list was built.
     pub fn record(&mut self, positions: &[DVec2]) {
-        self.reference.clear();
-        self.reference.extend_from_slice(positions);
+        const CHUNK: usize = 4096;
+        self.reference.resize(positions.len(), DVec2::ZERO);
+        self.reference
+            .par_chunks_mut(CHUNK)
+            .zip(positions.par_chunks(CHUNK))
+            .for_each(|(r, p)| r.copy_from_slice(p));
+    }
+
+    /// The positions recorded at the last build.
+    pub fn reference(&self) -> &[DVec2] {
+        &self.reference
     }
 
     /// The largest displacement since [`SkinTracker::record`], using the
@@ -246,7 +255,12 @@ impl SkinTracker {
     /// positions is guaranteed to be in the list: no particle has moved more
     /// than half the skin. A NaN displacement counts as invalid.
     pub fn is_valid(&self, positions: &[DVec2], bbox: &GridBox) -> bool {
-        let d = self.max_displacement(positions, bbox);
-        d <= 0.5 * self.skin
+        self.allows(self.max_displacement(positions, bbox))
+    }
+
+    /// [`SkinTracker::is_valid`] for a largest displacement the caller has
+    /// computed itself (as [`SkinTracker::max_displacement`] does).
+    pub fn allows(&self, max_displacement: f64) -> bool {
+        max_displacement <= 0.5 * self.skin
     }
 }
