@@ -732,9 +732,15 @@ impl Coupling for Bodies {
             let s = body.state;
             dy.copy_from_slice(&[s.vel.x, s.vel.y, s.omega, accel.x, accel.y, alpha]);
         }
-        self.last_accel = a_fluid;
-        self.last_accel.clear();
-        self.last_accel.extend_from_slice(&rates.dvel);
+        // The total acceleration for the next evaluation's Eq. 17, copied in
+        // parallel (a serial copy is a few per cent of a stage on two threads).
+        const COPY_CHUNK: usize = 4096;
+        let mut next = a_fluid;
+        next.resize(rates.dvel.len(), DVec2::ZERO);
+        next.par_chunks_mut(COPY_CHUNK)
+            .zip(rates.dvel.par_chunks(COPY_CHUNK))
+            .for_each(|(d, s)| d.copy_from_slice(s));
+        self.last_accel = next;
         Ok(())
     }
 

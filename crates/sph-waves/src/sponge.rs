@@ -2,6 +2,7 @@
 //! after Yoon & Choi 2001).
 
 use glam::DVec2;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use sph_bodies::fluid::Particles;
 
@@ -108,11 +109,18 @@ impl SpongeLayer {
             SpongeModel::PerStep => 1.0,
             SpongeModel::TimeConsistent { reference_dt } => dt / reference_dt,
         };
-        for (p, u) in particles.pos.iter().zip(particles.vel.iter_mut()) {
-            if let Some(x) = self.depth_into(*p) {
-                *u *= self.multiplier(x, dx).powf(exponent);
-            }
-        }
+        // In parallel: a layer is a pass over every particle after every step
+        // (the wedge basin has three).
+        particles
+            .pos
+            .par_iter()
+            .zip(particles.vel.par_iter_mut())
+            .with_min_len(4096)
+            .for_each(|(p, u)| {
+                if let Some(x) = self.depth_into(*p) {
+                    *u *= self.multiplier(x, dx).powf(exponent);
+                }
+            });
     }
 
     /// Checks the numbers, naming the first bad field.
