@@ -47,8 +47,22 @@ impl NeighbourCache {
 
     /// Rebuilds the grid and the list at `positions`.
     pub fn rebuild(&mut self, positions: &[DVec2]) -> Result<(), NeighbourError> {
+        self.bin(positions)?;
+        self.build_list(positions)
+    }
+
+    /// Bins `positions` into the grid only, so that the sorting permutation
+    /// can be read before the list is built. The cache is stale until
+    /// [`NeighbourCache::build_list`] at the same positions.
+    pub fn bin(&mut self, positions: &[DVec2]) -> Result<(), NeighbourError> {
         self.fresh = false;
-        self.grid.rebuild(positions)?;
+        self.grid.rebuild(positions)
+    }
+
+    /// Builds the list from the grid, which must have been binned at
+    /// `positions` by the last [`NeighbourCache::bin`].
+    pub fn build_list(&mut self, positions: &[DVec2]) -> Result<(), NeighbourError> {
+        self.fresh = false;
         self.list.rebuild(&self.grid, positions, self.radius)?;
         self.tracker.record(positions);
         self.builds += 1;

@@ -120,14 +120,23 @@ impl Solver {
 
     /// Rebuilds the neighbours and reorders the particles by cell.
     fn rebuild_sorted(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
-        self.rebuild_neighbours()?;
+        // Bin, sort, then build the list once, on the sorted particles.
+        self.bin_neighbours()?;
         let perm = self.neighbours.grid().sorting_permutation();
         if !perm.is_identity() {
             self.particles.permute(&perm);
             coupling.fluid_reordered(&perm);
-            self.rebuild_neighbours()?;
+            self.bin_neighbours()?;
         }
-        Ok(())
+        self.neighbours
+            .build_list(&self.particles.pos)
+            .map_err(|e| self.neighbour_error(e))
+    }
+
+    fn bin_neighbours(&mut self) -> Result<(), FluidError> {
+        self.neighbours
+            .bin(&self.particles.pos)
+            .map_err(|e| self.neighbour_error(e))
     }
 
     fn rebuild_neighbours(&mut self) -> Result<(), FluidError> {
