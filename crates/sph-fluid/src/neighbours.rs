@@ -40,6 +40,12 @@ impl NeighbourCache {
         self.fresh && self.tracker.allows(max_displacement)
     }
 
+    /// The largest displacement of `positions` since the last build (∞
+    /// when the counts differ or one is NaN).
+    pub fn max_displacement(&self, positions: &[DVec2]) -> f64 {
+        self.tracker.max_displacement(positions, self.grid.bbox())
+    }
+
     /// The positions of the last build (empty before the first).
     pub fn reference(&self) -> &[DVec2] {
         self.tracker.reference()

@@ -259,3 +259,58 @@ impl Rk4Buffers {
         self.sum_ode.resize(m, 0.0);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rates::PressureFields;
+    use crate::{FluidSettings, Particles};
+    use sph_kernels::GridBox;
+
+    /// The fused stage update leaves exactly what the separate passes give:
+    /// the new state's pressure fields (Eq. 9 and the packed pair inputs)
+    /// and the largest displacement since the neighbour build.
+    #[test]
+    fn the_fused_stage_update_matches_the_separate_passes() {
+        let settings = FluidSettings {
+            dx: 0.01,
+            c0: 20.0,
+            ..FluidSettings::default()
+        };
+        let pos = crate::analytic::square_lattice(12, settings.dx);
+        let vel = (0..pos.len())
+            .map(|k| DVec2::new((0.37 * k as f64).sin(), (0.91 * k as f64).cos()))
+            .collect();
+        let particles = Particles::uniform(pos, vel, settings.rho0, settings.particle_mass());
+        let bbox = GridBox::new(DVec2::splat(-0.5), DVec2::splat(0.7));
+        let mut solver = Solver::new(settings, bbox, particles).unwrap();
+        // One whole step builds the neighbours and moves the particles.
+        solver.step(&mut ()).unwrap();
+
+        let mut b = std::mem::take(&mut solver.rk4);
+        b.save(
+            &solver.particles.pos,
+            &solver.particles.vel,
+            &solver.particles.rho,
+            &(),
+        );
+        let mut ode_rates = Vec::new();
+        solver.evaluate(0.0, 0, &mut (), &mut ode_rates).unwrap();
+        solver.accumulate_and_advance(&mut b, 1.0, 1e-3, true, true);
+        let prepared = solver
+            .prepared
+            .expect("the update prepares the next evaluation");
+
+        let mut separate = PressureFields::default();
+        separate.update(&solver.particles, &solver.eos, &solver.settings);
+        assert_eq!(separate.p, solver.pressure.p);
+        assert_eq!(separate.packed, solver.pressure.packed);
+        let moved = solver.neighbours.max_displacement(&solver.particles.pos);
+        assert!(moved > 0.0, "the particles must have moved");
+        assert_eq!(prepared, moved);
+
+        // The last stage's update prepares nothing.
+        solver.accumulate_and_advance(&mut b, 1.0, 0.0, false, false);
+        assert_eq!(solver.prepared, None);
+    }
+}
