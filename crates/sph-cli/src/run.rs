@@ -117,6 +117,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         wall_seconds: wall,
         particle_evaluations_per_second: 4.0 * (clock.step - first_step) as f64 * nf as f64
             / wall.max(1e-9),
+        neighbour_builds: run.solver.neighbour_builds(),
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
         exit_state: match (&failure, interrupted) {

@@ -42,6 +42,13 @@ fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
     assert_eq!(summary["threads"], 1, "--threads is respected");
     let snapshots = summary["snapshots"].as_u64().unwrap() as usize;
     assert_eq!(snapshots, 4, "t = 0, 0.02, 0.04 and the end");
+    // At least the first build; at most one a step.
+    let builds = summary["neighbour_builds"].as_u64().unwrap();
+    let steps = summary["steps"].as_u64().unwrap();
+    assert!(
+        (1..=steps).contains(&builds),
+        "{builds} builds in {steps} steps"
+    );
     // The resolved case reads back as a case.
     sph_cli::case::load_case_file(&out.join("case.ron")).unwrap();
     // The last snapshot holds every field, fluid first.

@@ -21,6 +21,11 @@ pub struct Summary {
     pub wall_seconds: f64,
     /// Fluid particle-evaluations per wall second.
     pub particle_evaluations_per_second: f64,
+    /// Neighbour-list builds in this invocation (a list with a skin serves
+    /// the steps until some particle has moved half the skin; moving water
+    /// rebuilds more often than water at rest).
+    #[serde(default)]
+    pub neighbour_builds: u64,
     /// Snapshots written.
     pub snapshots: usize,
     /// Threads used.
