@@ -9,7 +9,7 @@ use glam::DVec2;
 use rayon::prelude::*;
 use sph_fluid::continuity::continuity_pair;
 use sph_fluid::kernels::{
-    CubicSpline, Kernel, KernelKind, Permutation, WendlandC2, WendlandQuintic1D,
+    CubicSpline, Kernel, KernelKind, Permutation, WendlandC2, WendlandQuintic1D, parallel_copy,
 };
 use sph_fluid::momentum::pressure_pair;
 use sph_fluid::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
@@ -732,15 +732,9 @@ impl Coupling for Bodies {
             let s = body.state;
             dy.copy_from_slice(&[s.vel.x, s.vel.y, s.omega, accel.x, accel.y, alpha]);
         }
-        // The total acceleration for the next evaluation's Eq. 17, copied in
-        // parallel (a serial copy is a few per cent of a stage on two threads).
-        const COPY_CHUNK: usize = 4096;
-        let mut next = a_fluid;
-        next.resize(rates.dvel.len(), DVec2::ZERO);
-        next.par_chunks_mut(COPY_CHUNK)
-            .zip(rates.dvel.par_chunks(COPY_CHUNK))
-            .for_each(|(d, s)| d.copy_from_slice(s));
-        self.last_accel = next;
+        // The total acceleration for the next evaluation's Eq. 17.
+        self.last_accel = a_fluid;
+        parallel_copy(&mut self.last_accel, &rates.dvel);
         Ok(())
     }
 

@@ -95,26 +95,21 @@ impl NeighbourList {
         self.offsets.resize(positions.len() + 1, 0);
         self.indices.resize(total, 0);
         self.offsets[0] = 0;
-        let mut offset_slices = Vec::with_capacity(nblocks);
-        let mut index_slices = Vec::with_capacity(nblocks);
-        let mut starts = Vec::with_capacity(nblocks);
+        // (offsets, indices, first index) of each block.
+        let mut parts = Vec::with_capacity(nblocks);
         let (mut offsets_rest, mut indices_rest) = (&mut self.offsets[1..], &mut self.indices[..]);
         let mut start = 0u32;
         for block in &self.blocks {
             let (o, o_rest) = offsets_rest.split_at_mut(block.counts.len());
             let (ix, ix_rest) = indices_rest.split_at_mut(block.found.len());
-            offset_slices.push(o);
-            index_slices.push(ix);
-            starts.push(start);
+            parts.push((o, ix, start));
             start += block.found.len() as u32;
             (offsets_rest, indices_rest) = (o_rest, ix_rest);
         }
         self.blocks
             .par_iter()
-            .zip(offset_slices)
-            .zip(index_slices)
-            .zip(starts)
-            .for_each(|(((block, offsets), indices), start)| {
+            .zip(parts)
+            .for_each(|(block, (offsets, indices, start))| {
                 let mut running = start;
                 for (o, &c) in offsets.iter_mut().zip(&block.counts) {
                     running += c;
@@ -213,12 +208,7 @@ impl SkinTracker {
 
     /// Records the positions at which the list was built.
     pub fn record(&mut self, positions: &[DVec2]) {
-        const CHUNK: usize = 4096;
-        self.reference.resize(positions.len(), DVec2::ZERO);
-        self.reference
-            .par_chunks_mut(CHUNK)
-            .zip(positions.par_chunks(CHUNK))
-            .for_each(|(r, p)| r.copy_from_slice(p));
+        crate::parallel_copy(&mut self.reference, positions);
     }
 
     /// The positions recorded at the last build.

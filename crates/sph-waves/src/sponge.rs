@@ -71,6 +71,24 @@ fn default_model() -> SpongeModel {
     SpongeModel::PerStep
 }
 
+/// Eq. 19 for one layer at one particle spacing.
+#[derive(Debug, Clone, Copy)]
+struct Profile {
+    b: f64,
+    dx: f64,
+    /// `b^(−x_s/Δx)`.
+    inner: f64,
+    /// `ln(a i_s)`.
+    ln_a_is: f64,
+}
+
+impl Profile {
+    /// `v(x)` of Eq. 19.
+    fn multiplier(&self, x: f64) -> f64 {
+        (-(self.b.powf(-x / self.dx) - self.inner) * self.ln_a_is).exp()
+    }
+}
+
 impl SpongeLayer {
     /// `i_s`, particles along one wavelength.
     pub fn particles_per_wavelength(&self, dx: f64) -> f64 {
@@ -98,9 +116,18 @@ impl SpongeLayer {
     /// end: `v = exp[−(b^(−x/Δx) − b^(−x_s/Δx)) ln(a i_s)]`, 1 at the inner
     /// edge `x = x_s`, smallest at the end `x = 0`.
     pub fn multiplier(&self, x: f64, dx: f64) -> f64 {
+        self.profile(dx).multiplier(x)
+    }
+
+    /// The parts of Eq. 19 that do not depend on `x`, computed once a pass.
+    fn profile(&self, dx: f64) -> Profile {
         let b = self.b(dx);
-        let i_s = self.particles_per_wavelength(dx);
-        (-(b.powf(-x / dx) - b.powf(-self.width / dx)) * (self.a * i_s).ln()).exp()
+        Profile {
+            b,
+            dx,
+            inner: b.powf(-self.width / dx),
+            ln_a_is: (self.a * self.particles_per_wavelength(dx)).ln(),
+        }
     }
 
     /// Damps the velocities of the particles inside the layer after a step `dt`.
@@ -109,6 +136,7 @@ impl SpongeLayer {
             SpongeModel::PerStep => 1.0,
             SpongeModel::TimeConsistent { reference_dt } => dt / reference_dt,
         };
+        let profile = self.profile(dx);
         // In parallel: a layer is a pass over every particle after every step
         // (the wedge basin has three).
         particles
@@ -118,7 +146,7 @@ impl SpongeLayer {
             .with_min_len(4096)
             .for_each(|(p, u)| {
                 if let Some(x) = self.depth_into(*p) {
-                    *u *= self.multiplier(x, dx).powf(exponent);
+                    *u *= profile.multiplier(x).powf(exponent);
                 }
             });
     }
