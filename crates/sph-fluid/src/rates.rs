@@ -245,6 +245,10 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
 /// Compiled also for AVX-512 and AVX2 and chosen at run time by the CPU's
 /// features. No fused multiply-adds are formed (Rust does not contract
 /// `a * b + c`), so every version gives the same bits.
+///
+/// The lane arithmetic is written out here on purpose: moved into a helper
+/// (returning lane arrays, taking a closure, or taking the accumulators) it
+/// still vectorised but ran 20–25% slower (docs/performance.md, step 5).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
     kernel: K,
