@@ -72,7 +72,11 @@ const BODIES: [WaveBody; 3] = [
         roll: false,
         // H/dx = 3.7 as the quick barge's 3.6; the draught is 8 spacings.
         dx: (Some(0.0125), 0.006),
-        quick_cuts: &[],
+        // At this dx the shallow flume loses about 11% of H a wavelength, so
+        // the body moves from 2.08 L to 1.46 L from the paddle (the upstream
+        // pair to 0.38 L and 0.63 L, where the paddle's evanescent mode,
+        // e^(−k₁x) with k₁ ≈ 8.3 m⁻¹, is down to 5% and 0.7%).
+        quick_cuts: &[(0.3, 0.6)],
         paper: &[],
     },
     WaveBody {
@@ -565,6 +569,28 @@ mod tests {
         // A cut through the body is refused.
         assert!(cut_flume(c.clone(), 4.0, 0.5).is_err());
         assert!(cut_flume(c, 3.5, 0.5).is_err(), "the front gauge at 3.81 m");
+    }
+
+    #[test]
+    fn the_quick_breakwater_keeps_its_gauges_in_order() {
+        let f = &BODIES[1];
+        let c = load(f.case);
+        let mut q = c.clone();
+        for &(x, len) in f.quick_cuts {
+            q = cut_flume(q, x, len).unwrap();
+        }
+        crate::case::build::check(&q).unwrap();
+        let x_c = |c: &Case| centre(c, f.body).unwrap().x;
+        assert_relative_eq!(x_c(&c) - x_c(&q), 0.6, epsilon = 1e-12);
+        // Every gauge moves with the body, so the upstream pair, the hull's
+        // neighbours and the downstream gauge keep their order and spacing.
+        let xs = |c: &Case| -> Vec<f64> { c.surface_gauges().map(|g| g.x).collect() };
+        let (a, b) = (xs(&c), xs(&q));
+        for (a, b) in a.iter().zip(&b) {
+            assert_relative_eq!(a - b, 0.6, epsilon = 1e-12);
+        }
+        assert!(b[0] > 0.3, "the first gauge stays clear of the paddle");
+        assert!(q.sponges[0].end - q.sponges[0].width > b[b.len() - 1]);
     }
 
     #[test]
