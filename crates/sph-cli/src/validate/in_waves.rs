@@ -83,8 +83,11 @@ const BODIES: [WaveBody; 3] = [
         case: "breakwater-b",
         body: "breakwater",
         roll: false,
-        dx: (None, 0.006),
-        quick_cuts: &[],
+        // H/dx = 4.4, the draught 6.7 spacings. The body moves from 2.04 L
+        // to 1.46 L, the upstream pair to 0.42 L and 0.67 L (the evanescent
+        // mode, k₁ ≈ 9.1 m⁻¹, down to 0.6% and 0.03%).
+        dx: (Some(0.0125), 0.006),
+        quick_cuts: &[(0.45, 0.8)],
         paper: &[("PG1 peak pressure", "72% / 171%")],
     },
 ];
@@ -572,25 +575,27 @@ mod tests {
     }
 
     #[test]
-    fn the_quick_breakwater_keeps_its_gauges_in_order() {
-        let f = &BODIES[1];
-        let c = load(f.case);
-        let mut q = c.clone();
-        for &(x, len) in f.quick_cuts {
-            q = cut_flume(q, x, len).unwrap();
+    fn the_quick_breakwaters_keep_their_gauges_in_order() {
+        for (f, cut) in [(&BODIES[1], 0.6), (&BODIES[2], 0.8)] {
+            let c = load(f.case);
+            let mut q = c.clone();
+            for &(x, len) in f.quick_cuts {
+                q = cut_flume(q, x, len).unwrap();
+            }
+            crate::case::build::check(&q).unwrap();
+            let x_c = |c: &Case| centre(c, f.body).unwrap().x;
+            assert_relative_eq!(x_c(&c) - x_c(&q), cut, epsilon = 1e-12);
+            // Every gauge moves with the body, so the upstream pair, the
+            // hull's neighbours and the downstream gauge keep their order
+            // and spacing.
+            let xs = |c: &Case| -> Vec<f64> { c.surface_gauges().map(|g| g.x).collect() };
+            let (a, b) = (xs(&c), xs(&q));
+            for (a, b) in a.iter().zip(&b) {
+                assert_relative_eq!(a - b, cut, epsilon = 1e-12);
+            }
+            assert!(b[0] > 0.3, "the first gauge stays clear of the paddle");
+            assert!(q.sponges[0].end - q.sponges[0].width > b[b.len() - 1]);
         }
-        crate::case::build::check(&q).unwrap();
-        let x_c = |c: &Case| centre(c, f.body).unwrap().x;
-        assert_relative_eq!(x_c(&c) - x_c(&q), 0.6, epsilon = 1e-12);
-        // Every gauge moves with the body, so the upstream pair, the hull's
-        // neighbours and the downstream gauge keep their order and spacing.
-        let xs = |c: &Case| -> Vec<f64> { c.surface_gauges().map(|g| g.x).collect() };
-        let (a, b) = (xs(&c), xs(&q));
-        for (a, b) in a.iter().zip(&b) {
-            assert_relative_eq!(a - b, 0.6, epsilon = 1e-12);
-        }
-        assert!(b[0] > 0.3, "the first gauge stays clear of the paddle");
-        assert!(q.sponges[0].end - q.sponges[0].width > b[b.len() - 1]);
     }
 
     #[test]
