@@ -5,8 +5,18 @@
 # unmodified force side by side, and the same flumes without the bodies
 # (`sph-cli validate --suite in-waves`); the report goes into
 # docs/validation.md.
-# Usage: validation/in-waves.sh [quick|full]
+# Usage: validation/in-waves.sh [quick|full] [CASE...]
+#   CASE  barge, breakwater-a or breakwater-b: only these, published as their
+#         own section (in-waves-TIER-CASE), so the full tier (hours a case)
+#         can be run one case at a time. Default: all three in one section.
 set -euo pipefail
 tier="${1:-quick}"
-exec "$(dirname "$0")/publish" "in-waves-$tier" "in-waves-$tier" "validation/in-waves.sh $tier" \
-  "$tier" "runs/validation-in-waves-$tier" --suite in-waves
+shift || true
+section="in-waves-$tier"
+only=()
+for c in "$@"; do
+  section="$section-$c"
+  only+=(--only "$c")
+done
+exec "$(dirname "$0")/publish" "$section" "in-waves-$tier" "validation/in-waves.sh $tier${*:+ $*}" \
+  "$tier" "runs/validation-in-waves-$tier" --suite in-waves "${only[@]}"

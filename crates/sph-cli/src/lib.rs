@@ -110,6 +110,11 @@ struct ValidateArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Only these bundled cases (repeat the flag), in the suites that run
+    /// several (floating, in-waves), so a long tier can be run and
+    /// published one case at a time.
+    #[arg(long = "only", value_name = "CASE")]
+    only: Vec<String>,
 }
 
 #[derive(Debug, Args)]
@@ -301,7 +306,7 @@ where
                 args.suites
             };
             in_pool(args.threads, || {
-                validate::validate(args.tier, &suites, &out, stop)
+                validate::validate(args.tier, &suites, &args.only, &out, stop)
             })
         }
     }

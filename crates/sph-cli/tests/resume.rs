@@ -87,6 +87,7 @@ fn a_validation_run_killed_part_way_is_continued_not_restarted() {
     let runner = Runner {
         out: tmp.path().to_path_buf(),
         stop: Arc::new(AtomicBool::new(false)),
+        only: Vec::new(),
     };
     let path = sph_cli::case::find_case("demo", &sph_cli::cases_dir()).unwrap();
     let dx = sph_cli::case::load_case_file(&path).unwrap().0.fluid.dx;
@@ -126,4 +127,38 @@ fn a_validation_run_killed_part_way_is_continued_not_restarted() {
         rows(&dir),
         "the continued run equals the whole one"
     );
+}
+
+#[test]
+fn a_kept_record_of_a_run_is_reused_and_a_stale_one_rerun() {
+    // What validation/keep-records keeps of a completed run: case.ron,
+    // summary.json and probes.csv, no snapshots.
+    use sph_cli::validate::Runner;
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicBool;
+    let tmp = tempfile::tempdir().unwrap();
+    let runner = Runner {
+        out: tmp.path().to_path_buf(),
+        stop: Arc::new(AtomicBool::new(false)),
+        only: Vec::new(),
+    };
+    let path = sph_cli::case::find_case("demo", &sph_cli::cases_dir()).unwrap();
+    let dx = sph_cli::case::load_case_file(&path).unwrap().0.fluid.dx;
+    let case = runner.case("demo", dx, &["time.end=0.01"]).unwrap();
+    let (dir, first) = runner.run("run", &case).unwrap();
+    let kept = tmp.path().join("kept");
+    std::fs::create_dir(&kept).unwrap();
+    for f in ["case.ron", "summary.json", "probes.csv"] {
+        std::fs::copy(dir.join(f), kept.join(f)).unwrap();
+    }
+    let (again, summary) = runner.run("kept", &case).unwrap();
+    assert_eq!(summary.steps, first.steps);
+    assert_eq!(summary.wall_seconds, first.wall_seconds, "not rerun");
+    assert!(!again.join("snapshots").exists());
+    // The suite now runs a different case: the record is stale, so the run
+    // is made afresh.
+    let longer = runner.case("demo", dx, &["time.end=0.012"]).unwrap();
+    let (rerun, summary) = runner.run("kept", &longer).unwrap();
+    assert!(summary.steps > first.steps);
+    assert!(rerun.join("snapshots").is_dir());
 }

@@ -283,7 +283,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let mut results = Vec::new();
     let mut checks = Vec::new();
     let mut plots = String::new();
-    for f in &FLOATERS {
+    for f in FLOATERS.iter().filter(|f| runner.includes(f.case)) {
         let mut series = Vec::new();
         let dx = match tier {
             Tier::Quick => f.dx.0,

@@ -228,16 +228,22 @@ fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
     Ok((wave, height))
 }
 
-/// The quick tier's end time: the ramp, then until the full-height front
-/// has reached the farthest gauge and what the body reflects has come back
-/// to the nearest (at the group speed), and three periods to fit.
-fn quick_end(case: &Case, x_body: f64, wave: &LinearWave) -> f64 {
+/// Periods fitted: quick and full tier.
+const FIT_PERIODS: (f64, f64) = (3.0, 5.0);
+
+/// The full tier runs at least this many periods (issue 8).
+const FULL_MIN_PERIODS: f64 = 10.0;
+
+/// A run's end time: the ramp, then until the full-height front has
+/// reached the farthest gauge and what the body reflects has come back to
+/// the nearest (at the group speed), and `fit` periods to fit.
+fn end_time(case: &Case, x_body: f64, wave: &LinearWave, fit: f64) -> f64 {
     let xs: Vec<f64> = case.surface_gauges().map(|g| g.x).collect();
     let far = xs.iter().copied().fold(0.0, f64::max);
     let near = xs.iter().copied().fold(f64::INFINITY, f64::min);
     let ramp = case.paddle.as_ref().map_or(0.0, |p| p.ramp_periods);
     let travel = far.max(2.0 * x_body - near) / wave.group_velocity;
-    (ramp + 3.0) * (TAU / wave.omega) + travel
+    (ramp + fit) * (TAU / wave.omega) + travel
 }
 
 /// One run with the body: what the table shows.
@@ -368,7 +374,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
          1998) are not available to us, so the paper's errors against them are quoted beside \
          ours, not recomputed.\n\n",
     );
-    for f in &BODIES {
+    for f in BODIES.iter().filter(|f| runner.includes(f.case)) {
         let dx = match tier {
             Tier::Quick => match f.dx.0 {
                 Some(dx) => dx,
@@ -378,19 +384,25 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         };
         let mut base = runner.case(f.case, dx, &["time.output_interval=1.0"])?;
         let (wave, target) = wave_of(&base)?;
+        let period = TAU / wave.omega;
+        let x_body = |c: &Case| centre(c, f.body).map(|c| c.x);
         let periods = match tier {
             Tier::Quick => {
                 for &(x, len) in f.quick_cuts {
                     base = cut_flume(base, x, len)?;
                 }
-                base.time.end = quick_end(&base, centre(&base, f.body)?.x, &wave);
-                3.0
+                base.time.end = end_time(&base, x_body(&base)?, &wave, FIT_PERIODS.0);
+                FIT_PERIODS.0
             }
-            Tier::Full => 5.0,
+            Tier::Full => {
+                let end = end_time(&base, x_body(&base)?, &wave, FIT_PERIODS.1);
+                base.time.end = end.max(FULL_MIN_PERIODS * period);
+                FIT_PERIODS.1
+            }
         };
-        base.time.probe_interval = Some((TAU / wave.omega) / 60.0);
+        base.time.probe_interval = Some(period / 60.0);
         let window = WaveOptions {
-            from: Some(base.time.end - periods * (TAU / wave.omega)),
+            from: Some(base.time.end - periods * period),
             ..WaveOptions::default()
         };
         let empty = without_body(base.clone(), f.body)?;
@@ -595,6 +607,32 @@ mod tests {
             }
             assert!(b[0] > 0.3, "the first gauge stays clear of the paddle");
             assert!(q.sponges[0].end - q.sponges[0].width > b[b.len() - 1]);
+        }
+    }
+
+    #[test]
+    fn the_full_tier_fits_five_periods_after_every_front_has_passed() {
+        for f in &BODIES {
+            let c = load(f.case);
+            let (wave, _) = wave_of(&c).unwrap();
+            let period = TAU / wave.omega;
+            let x_c = centre(&c, f.body).unwrap().x;
+            let end = end_time(&c, x_c, &wave, FIT_PERIODS.1).max(FULL_MIN_PERIODS * period);
+            let from = end - FIT_PERIODS.1 * period;
+            let ramp = c.paddle.as_ref().unwrap().ramp_periods * period;
+            // The wave's front at the group speed: past the last gauge, and
+            // the body's reflection back at the first, before the window.
+            let xs: Vec<f64> = c.surface_gauges().map(|g| g.x).collect();
+            let (near, far) = (xs[0], xs[xs.len() - 1]);
+            assert!(
+                from >= ramp + far / wave.group_velocity - 1e-9,
+                "{}",
+                f.case
+            );
+            assert!(from >= ramp + (2.0 * x_c - near) / wave.group_velocity - 1e-9);
+            assert!(end >= 10.0 * period);
+            // No longer than the case file's own run.
+            assert!(end <= c.time.end, "{}: {end} s", f.case);
         }
     }
 

@@ -65,9 +65,16 @@ pub struct Runner {
     pub out: PathBuf,
     /// Ctrl-C.
     pub stop: Arc<AtomicBool>,
+    /// `--only`: the bundled cases to run (empty: all of them).
+    pub only: Vec<String>,
 }
 
 impl Runner {
+    /// Whether the bundled case `name` is to be run (`--only`).
+    pub fn includes(&self, name: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|o| o == name)
+    }
+
     /// A bundled case with `dx`, and `--set`-style overrides.
     pub fn case(&self, name: &str, dx: f64, sets: &[&str]) -> Result<Case> {
         let path = case::find_case(name, &crate::cases_dir()).map_err(anyhow::Error::msg)?;
@@ -184,11 +191,21 @@ pub fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Result<Vec<f6
 }
 
 /// Runs the tier, writes `out/report.md`, and fails if a check fails.
-pub fn validate(tier: Tier, suites: &[Suite], out: &Path, stop: Arc<AtomicBool>) -> Result<()> {
+pub fn validate(
+    tier: Tier,
+    suites: &[Suite],
+    only: &[String],
+    out: &Path,
+    stop: Arc<AtomicBool>,
+) -> Result<()> {
+    for o in only {
+        case::find_case(o, &crate::cases_dir()).map_err(|e| anyhow::anyhow!("--only {o}: {e}"))?;
+    }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runner = Runner {
         out: out.to_path_buf(),
         stop,
+        only: only.to_vec(),
     };
     let mut sections = Vec::new();
     for suite in suites {
@@ -212,8 +229,9 @@ pub fn validate(tier: Tier, suites: &[Suite], out: &Path, stop: Arc<AtomicBool>)
             format!(" --suite {}", name.unwrap_or_default())
         })
         .collect();
+    let only_flags: String = only.iter().map(|o| format!(" --only {o}")).collect();
     let mut md = format!(
-        "Command: `sph-cli validate --tier {tier_name}{suite_flags}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
+        "Command: `sph-cli validate --tier {tier_name}{suite_flags}{only_flags}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
         env!("CARGO_PKG_VERSION")
     );
     let mut failed = Vec::new();
@@ -246,4 +264,36 @@ fn machine() -> String {
         })
         .unwrap_or_else(|| "unknown CPU".into());
     format!("{model}, {} threads", rayon::current_num_threads())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_bundled_case_can_be_selected() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("v");
+        let stop = Arc::new(AtomicBool::new(false));
+        let err = validate(
+            Tier::Quick,
+            &[Suite::InWaves],
+            &["breakwater-c".to_string()],
+            &out,
+            stop,
+        )
+        .unwrap_err();
+        assert!(
+            format!("{err:#}").contains("--only breakwater-c"),
+            "{err:#}"
+        );
+        // Refused before anything is run or written.
+        assert!(!out.exists());
+        let runner = Runner {
+            out,
+            stop: Arc::new(AtomicBool::new(false)),
+            only: vec!["barge".into()],
+        };
+        assert!(runner.includes("barge") && !runner.includes("breakwater-a"));
+    }
 }
