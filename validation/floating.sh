@@ -4,8 +4,8 @@
 # hydrostatic estimates, modified and unmodified force side by side
 # (`sph-cli validate --suite floating`); the report goes into
 # docs/validation.md.
-# Usage: validation/floating.sh [quick|full]
+# Usage: validation/floating.sh [quick|full] [CASE...]
+#   CASE  barge, breakwater-a or breakwater-b: only these, in their own
+#         section (floating-TIER-CASE).
 set -euo pipefail
-tier="${1:-quick}"
-exec "$(dirname "$0")/publish" "floating-$tier" "floating-$tier" "validation/floating.sh $tier" \
-  "$tier" "runs/validation-floating-$tier" --suite floating
+exec "$(dirname "$0")/publish-cases" floating "${1:-quick}" "${@:2}"

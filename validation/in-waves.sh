@@ -6,17 +6,7 @@
 # (`sph-cli validate --suite in-waves`); the report goes into
 # docs/validation.md.
 # Usage: validation/in-waves.sh [quick|full] [CASE...]
-#   CASE  barge, breakwater-a or breakwater-b: only these, published as their
-#         own section (in-waves-TIER-CASE), so the full tier (hours a case)
-#         can be run one case at a time. Default: all three in one section.
+#   CASE  barge, breakwater-a or breakwater-b: only these, in their own
+#         section (in-waves-TIER-CASE); the full tier takes hours a case.
 set -euo pipefail
-tier="${1:-quick}"
-shift || true
-section="in-waves-$tier"
-only=()
-for c in "$@"; do
-  section="$section-$c"
-  only+=(--only "$c")
-done
-exec "$(dirname "$0")/publish" "$section" "in-waves-$tier" "validation/in-waves.sh $tier${*:+ $*}" \
-  "$tier" "runs/validation-in-waves-$tier" --suite in-waves "${only[@]}"
+exec "$(dirname "$0")/publish-cases" in-waves "${1:-quick}" "${@:2}"
