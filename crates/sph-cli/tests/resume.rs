@@ -78,19 +78,19 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
     );
 }
 
-#[test]
-fn a_validation_run_killed_part_way_is_continued_not_restarted() {
-    use sph_cli::validate::Runner;
-    use std::sync::Arc;
-    use std::sync::atomic::AtomicBool;
-    let tmp = tempfile::tempdir().unwrap();
-    let runner = Runner {
-        out: tmp.path().to_path_buf(),
-        stop: Arc::new(AtomicBool::new(false)),
-        only: Vec::new(),
-    };
+/// A validation runner into `out`, and the demo case's own spacing.
+fn demo_runner(out: &Path) -> (sph_cli::validate::Runner, f64) {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let runner = sph_cli::validate::Runner::new(out.to_path_buf(), stop);
     let path = sph_cli::case::find_case("demo", &sph_cli::cases_dir()).unwrap();
     let dx = sph_cli::case::load_case_file(&path).unwrap().0.fluid.dx;
+    (runner, dx)
+}
+
+#[test]
+fn a_validation_run_killed_part_way_is_continued_not_restarted() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (runner, dx) = demo_runner(tmp.path());
     let case = runner.case("demo", dx, &["time.end=0.04"]).unwrap();
     let (whole, _) = runner.run("whole", &case).unwrap();
 
@@ -103,7 +103,7 @@ fn a_validation_run_killed_part_way_is_continued_not_restarted() {
         out: killed.clone(),
         quiet: true,
         resume: false,
-        stop: Arc::new(AtomicBool::new(false)),
+        stop: std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
     };
     sph_cli::run::run_case(&half, &opts).unwrap();
     let text = ron::ser::to_string_pretty(&case, ron::ser::PrettyConfig::default()).unwrap();
@@ -133,17 +133,8 @@ fn a_validation_run_killed_part_way_is_continued_not_restarted() {
 fn a_kept_record_of_a_run_is_reused_and_a_stale_one_rerun() {
     // What validation/keep-records keeps of a completed run: case.ron,
     // summary.json and probes.csv, no snapshots.
-    use sph_cli::validate::Runner;
-    use std::sync::Arc;
-    use std::sync::atomic::AtomicBool;
     let tmp = tempfile::tempdir().unwrap();
-    let runner = Runner {
-        out: tmp.path().to_path_buf(),
-        stop: Arc::new(AtomicBool::new(false)),
-        only: Vec::new(),
-    };
-    let path = sph_cli::case::find_case("demo", &sph_cli::cases_dir()).unwrap();
-    let dx = sph_cli::case::load_case_file(&path).unwrap().0.fluid.dx;
+    let (runner, dx) = demo_runner(tmp.path());
     let case = runner.case("demo", dx, &["time.end=0.01"]).unwrap();
     let (dir, first) = runner.run("run", &case).unwrap();
     let kept = tmp.path().join("kept");

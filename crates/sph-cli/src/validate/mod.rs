@@ -70,6 +70,15 @@ pub struct Runner {
 }
 
 impl Runner {
+    /// Runs into `out`, every case, until Ctrl-C sets `stop`.
+    pub fn new(out: PathBuf, stop: Arc<AtomicBool>) -> Self {
+        Self {
+            out,
+            stop,
+            only: Vec::new(),
+        }
+    }
+
     /// Whether the bundled case `name` is to be run (`--only`).
     pub fn includes(&self, name: &str) -> bool {
         self.only.is_empty() || self.only.iter().any(|o| o == name)
@@ -203,9 +212,8 @@ pub fn validate(
     }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runner = Runner {
-        out: out.to_path_buf(),
-        stop,
         only: only.to_vec(),
+        ..Runner::new(out.to_path_buf(), stop)
     };
     let mut sections = Vec::new();
     for suite in suites {
@@ -290,9 +298,8 @@ mod tests {
         // Refused before anything is run or written.
         assert!(!out.exists());
         let runner = Runner {
-            out,
-            stop: Arc::new(AtomicBool::new(false)),
             only: vec!["barge".into()],
+            ..Runner::new(out, Arc::new(AtomicBool::new(false)))
         };
         assert!(runner.includes("barge") && !runner.includes("breakwater-a"));
     }
