@@ -246,6 +246,12 @@ fn end_time(case: &Case, x_body: f64, wave: &LinearWave, fit: f64) -> f64 {
     (ramp + fit) * (TAU / wave.omega) + travel
 }
 
+/// The full tier's end time: `end_time` with its fitted periods, and at
+/// least `FULL_MIN_PERIODS` periods.
+fn full_end(case: &Case, x_body: f64, wave: &LinearWave) -> f64 {
+    end_time(case, x_body, wave, FIT_PERIODS.1).max(FULL_MIN_PERIODS * TAU / wave.omega)
+}
+
 /// One run with the body: what the table shows.
 struct BodyFigures {
     /// Response amplitude operator: roll / (k a_I), or heave / a_I.
@@ -395,8 +401,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 FIT_PERIODS.0
             }
             Tier::Full => {
-                let end = end_time(&base, x_body(&base)?, &wave, FIT_PERIODS.1);
-                base.time.end = end.max(FULL_MIN_PERIODS * period);
+                base.time.end = full_end(&base, x_body(&base)?, &wave);
                 FIT_PERIODS.1
             }
         };
@@ -617,7 +622,7 @@ mod tests {
             let (wave, _) = wave_of(&c).unwrap();
             let period = TAU / wave.omega;
             let x_c = centre(&c, f.body).unwrap().x;
-            let end = end_time(&c, x_c, &wave, FIT_PERIODS.1).max(FULL_MIN_PERIODS * period);
+            let end = full_end(&c, x_c, &wave);
             let from = end - FIT_PERIODS.1 * period;
             let ramp = c.paddle.as_ref().unwrap().ramp_periods * period;
             // The wave's front at the group speed: past the last gauge, and
