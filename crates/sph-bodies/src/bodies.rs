@@ -2,7 +2,7 @@
 //! every stage, and the rigid-body ODEs of Eq. 11–12 in the same RK4 stages.
 
 use crate::boundary::{BoundaryParticles, rotate};
-use crate::force_law::{BoundaryForce, Modified, SolidFluidPair, Unmodified};
+use crate::force_law::{BoundaryForce, Modified, SolidFluidPair, Unmodified, pressure_wall_layers};
 use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
@@ -260,12 +260,14 @@ impl Bodies {
                             .into(),
                     });
                 }
-                if spec.layers < 3 {
+                let needed = pressure_wall_layers(fluid.h_over_dx);
+                if spec.layers < needed {
                     return Err(BodyError::InvalidBody {
                         body: spec.name,
                         reason: format!(
-                            "the Pressure force law needs layers ≥ 3 (its dummy particles must \
-                             fill the kernel's support, 2h = 2.66 dx at h = 1.33 dx), got {}",
+                            "the Pressure force law needs layers ≥ {needed} (its dummy particles \
+                             must fill the kernel's support, 2h = {:.2} dx), got {}",
+                            2.0 * fluid.h_over_dx,
                             spec.layers
                         ),
                     });

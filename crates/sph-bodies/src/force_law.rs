@@ -23,9 +23,18 @@ pub enum ForceLaw {
     /// Not the paper's: dummy particles that carry a pressure extrapolated
     /// from the fluid (Adami et al. 2012, [`crate::wall_pressure`]) and take
     /// part in the fluid's Eq. 3 and Eq. 4; no repulsion. For walls that do
-    /// not accelerate (fixed or prescribed), with `layers ≥ 3` so that the
-    /// dummy particles fill the kernel's support.
+    /// not accelerate (fixed or prescribed), with at least
+    /// [`pressure_wall_layers`] rows so that the dummy particles fill the
+    /// kernel's support.
     Pressure,
+}
+
+/// The fewest rows of dummy particles a [`ForceLaw::Pressure`] wall needs
+/// at `h = h_over_dx · dx`: rows sit at 0.5 dx, 1.5 dx, … behind the wall,
+/// and together they must reach the kernel's support `2h` (3 rows at the
+/// paper's h = 1.33 dx, 4 at 1.6–2 dx).
+pub fn pressure_wall_layers(h_over_dx: f64) -> usize {
+    (2.0 * h_over_dx).ceil().max(3.0) as usize
 }
 
 impl Default for ForceLaw {
@@ -144,6 +153,24 @@ impl BoundaryForce for Modified {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The rows reach the support: `(layers − 1) dx + 0.5 dx` behind the
+    /// wall, plus the half spacing a fluid particle keeps from it, covers `2h`.
+    #[test]
+    fn pressure_wall_rows_cover_the_support() {
+        assert_eq!(pressure_wall_layers(1.33), 3);
+        for h_over_dx in [1.0, 1.33, 1.5, 1.6, 2.0, 2.4] {
+            let rows = pressure_wall_layers(h_over_dx) as f64;
+            assert!(
+                rows >= 3.0 && rows >= 2.0 * h_over_dx,
+                "{h_over_dx}: {rows}"
+            );
+            assert!(
+                rows - 1.0 < (2.0 * h_over_dx).max(3.0),
+                "{h_over_dx}: too many"
+            );
+        }
+    }
 
     fn pair_at(r_bi: DVec2) -> SolidFluidPair {
         SolidFluidPair {

@@ -99,7 +99,7 @@ fn body_overlapping_a_wall_is_rejected() {
 }
 
 #[test]
-fn pressure_walls_need_three_layers_and_no_dynamics() {
+fn pressure_walls_need_rows_to_fill_the_kernel_and_no_dynamics() {
     let thin = GOOD.replace(
         "motion: Fixed, surface: SolidOutside)",
         "motion: Fixed, force_law: Pressure, surface: SolidOutside)",
@@ -114,6 +114,24 @@ fn pressure_walls_need_three_layers_and_no_dynamics() {
             "surface: SolidOutside)",
             "surface: SolidOutside, layers: 3)",
         ),
+        Path::new("good.ron"),
+    )
+    .unwrap();
+    // A wider kernel reaches further into the wall: at h = 2 dx its support
+    // is 4 dx, which three rows (to 2.5 dx behind the wall) do not fill.
+    let wide = thin
+        .replace("dx: 0.01, c0: 20.0", "dx: 0.01, c0: 20.0, h_over_dx: 2.0")
+        .replace(
+            "surface: SolidOutside)",
+            "surface: SolidOutside, layers: 3)",
+        );
+    let e = error_of(&wide);
+    assert!(
+        e.contains("bodies[0].layers") && e.contains("at least 4") && e.contains("4.00 dx"),
+        "{e}"
+    );
+    parse_case(
+        &wide.replace("layers: 3)", "layers: 4)"),
         Path::new("good.ron"),
     )
     .unwrap();

@@ -39,23 +39,26 @@ fn the_coarse_flume_makes_its_wave_and_the_sponge_absorbs_it() {
     let reflection: Vec<f64> = report.pairs.iter().filter_map(|p| p.reflection).collect();
     let k_r = reflection.iter().sum::<f64>() / reflection.len() as f64;
     println!("H/target at 0.5 L {h_half:.3}, at 1 L {h_one:.3}; mean K_r {k_r:.3}");
-    // Measured 0.91 and 0.82 on this machine. At H/dx = 1.2 a gauge reads
-    // the surface to about dx/4 = 12 mm of 60 mm, and the height decays by
-    // 5–10% a wavelength at this spacing (docs/validation.md has the dx =
-    // 0.02 and 0.01 m figures); a paddle or sponge that goes wrong moves
-    // these by far more.
+    // Measured 1.037 and 1.037 on this machine (the paper's cubic spline at
+    // h = 1.33 dx read 0.91 and 0.82 here: the flume's Wendland C2 at
+    // h = 2 dx is what keeps the height, docs/waves.md). At H/dx = 1.2 a
+    // gauge reads the surface to about dx/4 = 12 mm of 60 mm at any one
+    // time; the first-harmonic fit over five periods (300 samples) averages
+    // most of that away, so 10% either side. A kernel that damps the wave
+    // as the cubic spline does fails the check at 1 L.
     assert!(
-        (0.80..=1.10).contains(&h_half),
+        (0.90..=1.10).contains(&h_half),
         "H at 0.5 L is {h_half:.3} of the target"
     );
     assert!(
-        (0.72..=1.05).contains(&h_one),
+        (0.90..=1.10).contains(&h_one),
         "H at 1 L is {h_one:.3} of the target"
     );
-    // Measured 0.065 (0.044–0.081 over the five pairs); without the sponge
-    // the end wall gives 0.5–0.7 at dx = 0.03 m.
+    // Measured 0.009 (0.065 with the cubic spline); without the sponge the
+    // end wall gives 0.5–0.7 at dx = 0.03 m. The 5% at the paper's
+    // spacing, with room for the coarse gauges.
     assert!(
-        reflection.len() >= 4 && k_r < 0.12,
+        reflection.len() >= 4 && k_r < 0.08,
         "reflection {k_r:.3} over {} pairs",
         reflection.len()
     );

@@ -4,6 +4,7 @@ use super::{Case, Motion, Probe};
 use glam::DVec2;
 use sph_waves::bodies::fluid::kernels::GridBox;
 use sph_waves::bodies::fluid::{Particles, Solver};
+use sph_waves::bodies::force_law::pressure_wall_layers;
 use sph_waves::bodies::scenes::hydrostatic_block;
 use sph_waves::bodies::{Bodies, BodySpec, Dof, ForceLaw, Shape, Surface};
 use sph_waves::flume::Flume;
@@ -117,12 +118,14 @@ pub fn check(case: &Case) -> Result<(), Problem> {
                         .into(),
                 ));
             }
-            if b.layers < 3 {
+            let needed = pressure_wall_layers(case.fluid.h_over_dx);
+            if b.layers < needed {
                 return Err((
                     at("layers"),
                     format!(
-                        "the Pressure force law needs at least 3 rows of wall particles to \
-                         fill the kernel's support, got {}",
+                        "the Pressure force law needs at least {needed} rows of wall particles \
+                         to fill the kernel's support (2h = {:.2} dx), got {}",
+                        2.0 * case.fluid.h_over_dx,
                         b.layers
                     ),
                 ));
@@ -325,7 +328,7 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
             surface: Surface::SolidLeft,
             // Dummy particles must fill the kernel's support behind the face.
             layers: if p.force_law == ForceLaw::Pressure {
-                3
+                pressure_wall_layers(case.fluid.h_over_dx)
             } else {
                 1
             },
