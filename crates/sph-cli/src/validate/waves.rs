@@ -84,9 +84,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         Tier::Full => ((0.95, 1.05), "the issue's 5% at the paper's dx = 0.01 m"),
         Tier::Quick => (
             (0.85, 1.05),
-            "at dx = 0.02 m (H/dx = 3) the standing-wave diagnostic loses 2–5% of its amplitude \
-             a period away from walls (docs/waves.md), the wave travels about 1.9 periods to 1 L, \
-             and a gauge reads the surface to about dx/4 = 5 mm of H = 60 mm; 15% below, 5% above",
+            "at dx = 0.02 m (H/dx = 3) a gauge reads the surface to about dx/4 = 5 mm of \
+             H = 60 mm, and the wave travels about 1.9 periods to 1 L; the flume's Wendland C2 at \
+             h = 2 dx loses under 1% of a standing wave's amplitude a period, the paper's cubic \
+             spline 4–9% (docs/waves.md); 15% below, 5% above",
         ),
     };
     let reflection_max = match tier {
