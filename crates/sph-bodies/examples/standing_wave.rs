@@ -77,6 +77,9 @@ fn main() -> Result<(), String> {
             Some(("shepard", n)) => DensityFilter::Shepard {
                 every: number("filter", n)? as u32,
             },
+            Some(("hshepard", n)) => DensityFilter::HydrostaticShepard {
+                every: number("filter", n)? as u32,
+            },
             Some(("delta", d)) => DensityFilter::DeltaSph {
                 delta: number("filter", d)?,
             },

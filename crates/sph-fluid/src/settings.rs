@@ -153,7 +153,9 @@ impl FluidSettings {
                 format!("must be finite and positive, got {m}"),
             ));
         }
-        if let DensityFilter::Shepard { every: 0 } = self.density_filter {
+        if let DensityFilter::Shepard { every: 0 }
+        | DensityFilter::HydrostaticShepard { every: 0 } = self.density_filter
+        {
             return Err(("density_filter.every", "must be at least 1".into()));
         }
         if let DensityFilter::DeltaSph { delta } = self.density_filter
@@ -264,6 +266,14 @@ pub enum DensityFilter {
     None,
     /// The zero-order Shepard filter of Eq. 7–8 every `every` steps (paper: 20).
     Shepard {
+        /// Steps between filters.
+        every: u32,
+    },
+    /// Not the paper's: the Shepard filter of the density's departure from
+    /// hydrostatics, every `every` steps (`shepard.rs`). A column at rest is
+    /// left alone, so the truncated kernel at a free surface does not
+    /// compress the surface water as Eq. 7–8 does.
+    HydrostaticShepard {
         /// Steps between filters.
         every: u32,
     },

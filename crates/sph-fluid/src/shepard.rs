@@ -1,6 +1,8 @@
-//! The zero-order Shepard density filter, the paper's Eq. 7–8.
+//! The zero-order Shepard density filter, the paper's Eq. 7–8, and its
+//! variant on the density's departure from hydrostatics.
 
-use crate::Particles;
+use crate::{FluidSettings, Particles};
+use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
 
@@ -8,24 +10,73 @@ use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, Wendl
 /// Eq. 7–8: `ρ_i = Σ_j m_j W̃_ij`, `W̃_ij = W_ij / Σ_j W_ij m_j/ρ_j`, where the
 /// sums run over the neighbours and `i` itself.
 ///
+/// With `hydrostatic`, the filter acts on the density's departure from
+/// hydrostatics instead (not the paper's):
+/// `ρ_i = Σ_j (ρ_j − ρ^H_ji) (m_j/ρ_j) W_ij / Σ_j (m_j/ρ_j) W_ij`, with
+/// `ρ^H_ji` the density difference of water at rest from `i` to `j`
+/// ([`Hydrostatic`]; the idea is δ-SPH's, Fourtakas et al. 2019). Eq. 7–8 is the same sum without `ρ^H_ji`; at a free surface its
+/// truncated kernel reaches only deeper, denser water and raises the surface
+/// density, which compresses the surface water. With the correction a column
+/// at rest keeps its densities exactly.
+///
 /// Writes the new densities into `out` (a gather, so the result does not
 /// depend on the thread count); the caller swaps them in.
 pub fn shepard_densities(
     kind: KernelKind,
     h: f64,
+    hydrostatic: Option<Hydrostatic>,
     particles: &Particles,
     list: &NeighbourList,
     bbox: &GridBox,
     out: &mut Vec<f64>,
 ) {
     match kind {
-        KernelKind::CubicSpline => shepard_with(CubicSpline::new(h), particles, list, bbox, out),
-        KernelKind::WendlandC2 => shepard_with(WendlandC2::new(h), particles, list, bbox, out),
+        KernelKind::CubicSpline => {
+            shepard_with(CubicSpline::new(h), hydrostatic, particles, list, bbox, out)
+        }
+        KernelKind::WendlandC2 => {
+            shepard_with(WendlandC2::new(h), hydrostatic, particles, list, bbox, out)
+        }
+    }
+}
+
+/// What the hydrostatic density difference needs: `ρ0`, the Tait `B`, `γ`
+/// and gravity.
+#[derive(Debug, Clone, Copy)]
+pub struct Hydrostatic {
+    rho0: f64,
+    tait_b: f64,
+    gamma: f64,
+    gravity: DVec2,
+}
+
+impl Hydrostatic {
+    /// The fluid's constants.
+    pub fn of(s: &FluidSettings) -> Self {
+        Self {
+            rho0: s.rho0,
+            tait_b: s.tait_b(),
+            gamma: s.gamma,
+            gravity: s.gravity,
+        }
+    }
+
+    /// `ρ^H_ji`: the Tait density at `p_i + ρ0 g·r_ji` less `ρ_i`, for
+    /// `r_ji = r_j − r_i`, with `stiffness_i = (ρ_i/ρ0)^γ = 1 + p_i/B`. It
+    /// is the density difference of water at rest between the two places,
+    /// exact at any depth; δ-SPH's
+    /// [`hydrostatic_density_difference`](crate::density_diffusion::hydrostatic_density_difference) is its
+    /// linearisation about `p_i = 0` (off by 3% of the filter's surface
+    /// correction 0.2 m down, which is why it is not used here).
+    fn difference(&self, rho_i: f64, stiffness_i: f64, r_ji: DVec2) -> f64 {
+        let base = (stiffness_i + self.rho0 * self.gravity.dot(r_ji) / self.tait_b).max(0.0);
+        self.rho0 * base.powf(1.0 / self.gamma) - rho_i
     }
 }
 
 fn shepard_with<K: Kernel>(
     kernel: K,
+    hydrostatic: Option<Hydrostatic>,
     particles: &Particles,
     list: &NeighbourList,
     bbox: &GridBox,
@@ -42,16 +93,86 @@ fn shepard_with<K: Kernel>(
             .map(|i| {
                 let mut num = mass[i] * w0;
                 let mut den = mass[i] / rho[i] * w0;
+                let stiffness_i = hydrostatic.map_or(1.0, |hs| (rho[i] / hs.rho0).powf(hs.gamma));
                 for &j in list.neighbours(i) {
                     let j = j as usize;
-                    let r2 = bbox.min_image(pos[i] - pos[j]).length_squared();
+                    let r_ij = bbox.min_image(pos[i] - pos[j]);
+                    let r2 = r_ij.length_squared();
                     if r2 < support2 {
                         let w = kernel.value(r2.sqrt());
+                        let volume_w = mass[j] / rho[j] * w;
                         num += mass[j] * w;
-                        den += mass[j] / rho[j] * w;
+                        den += volume_w;
+                        if let Some(hs) = &hydrostatic {
+                            num -= hs.difference(rho[i], stiffness_i, -r_ij) * volume_w;
+                        }
                     }
                 }
                 num / den
             }),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{NeighbourCache, Tait};
+
+    /// A column at rest, periodic in x, 10 particles deep, with Tait
+    /// densities of the hydrostatic pressure; the filter's new densities.
+    fn filtered(hydrostatic: bool) -> (Vec<f64>, Vec<f64>, Vec<DVec2>) {
+        let s = FluidSettings {
+            dx: 0.02,
+            ..FluidSettings::default()
+        };
+        let (width, depth) = (0.4, 0.2);
+        let eos = Tait::new(s.rho0, s.c0, s.gamma);
+        let mut pos = Vec::new();
+        for iy in 0..10 {
+            for ix in 0..20 {
+                pos.push(DVec2::new(
+                    (ix as f64 + 0.5) * s.dx,
+                    (iy as f64 + 0.5) * s.dx,
+                ));
+            }
+        }
+        let n = pos.len();
+        let mut p =
+            Particles::uniform(pos.clone(), vec![DVec2::ZERO; n], s.rho0, s.particle_mass());
+        for (rho, x) in p.rho.iter_mut().zip(&p.pos) {
+            *rho = eos.density(s.rho0 * 9.81 * (depth - x.y));
+        }
+        let bbox =
+            GridBox::new(DVec2::new(0.0, -1.0), DVec2::new(width, 1.0)).with_periodic(true, false);
+        let mut cache = NeighbourCache::new(bbox, 2.0 * s.h(), 0.0).unwrap();
+        cache.rebuild(&p.pos).unwrap();
+        let mut out = Vec::new();
+        let hs = hydrostatic.then(|| Hydrostatic::of(&s));
+        shepard_densities(s.kernel, s.h(), hs, &p, cache.list(), &bbox, &mut out);
+        (p.rho, out, pos)
+    }
+
+    /// Eq. 7–8 raises the top row's density towards the deeper water's
+    /// (it compresses the surface); on the departure from hydrostatics the
+    /// filter leaves the resting column as it is, to round-off.
+    #[test]
+    fn the_hydrostatic_variant_leaves_a_resting_column_alone() {
+        let (before, plain, pos) = filtered(false);
+        let top = |k: usize| pos[k].y > 0.18;
+        let raised = (0..before.len())
+            .filter(|&k| top(k))
+            .map(|k| plain[k] - before[k])
+            .fold(f64::INFINITY, f64::min);
+        // The top row sits dx/2 below the surface, 0.12 kg/m³ above ρ0; its
+        // kernel reaches water up to 2.66 dx deeper. Measured: raised by 0.164.
+        assert!(raised > 0.1, "Eq. 7–8 raised the top row by {raised}");
+        let (before, corrected, _) = filtered(true);
+        let worst = before
+            .iter()
+            .zip(&corrected)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        // Measured 9e-13: round-off on ρ ≈ 1000.
+        assert!(worst < 1e-9, "moved a density by {worst}");
+    }
 }

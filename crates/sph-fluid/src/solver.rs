@@ -4,7 +4,7 @@ use crate::hooks::{Coupling, Stage};
 use crate::neighbours::NeighbourCache;
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 use crate::rk4::Rk4Buffers;
-use crate::shepard::shepard_densities;
+use crate::shepard::{Hydrostatic, shepard_densities};
 use crate::shifting::{concentration_gradient, shifting_diffusivity};
 use crate::timestep::TimeStep;
 use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
@@ -96,10 +96,13 @@ impl Solver {
         let ts = self.rk4_step(coupling)?;
         self.clock.step += 1;
         self.clock.time += ts.dt;
-        if let DensityFilter::Shepard { every } = self.settings.density_filter
-            && self.clock.step.is_multiple_of(u64::from(every))
-        {
-            self.apply_shepard_filter()?;
+        match self.settings.density_filter {
+            DensityFilter::Shepard { every } | DensityFilter::HydrostaticShepard { every }
+                if self.clock.step.is_multiple_of(u64::from(every)) =>
+            {
+                self.apply_shepard_filter()?;
+            }
+            _ => {}
         }
         if let Shifting::Lind {
             a,
@@ -196,9 +199,14 @@ impl Solver {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
+        let hydrostatic = match self.settings.density_filter {
+            DensityFilter::HydrostaticShepard { .. } => Some(Hydrostatic::of(&self.settings)),
+            _ => None,
+        };
         shepard_densities(
             self.settings.kernel,
             self.settings.h(),
+            hydrostatic,
             &self.particles,
             self.neighbours.list(),
             self.neighbours.bbox(),
