@@ -206,8 +206,7 @@ fn make_bodies(
     let mut tank = BodySpec::wall("tank", Shape::Polyline { points }, law);
     tank.surface = Surface::SolidRight;
     if law == ForceLaw::Pressure {
-        // Enough rows (0.5 dx, 1.5 dx, ...) to fill the kernel's support 2h.
-        tank.layers = (2.0 * s.h_over_dx).ceil().max(3.0) as usize;
+        tank.layers = sph_bodies::force_law::pressure_wall_layers(s.h_over_dx);
     }
     Bodies::new(bs, s, vec![tank]).map_err(|e| e.to_string())
 }

@@ -1,7 +1,7 @@
 //! The zero-order Shepard density filter, the paper's Eq. 7–8, and its
 //! variant on the density's departure from hydrostatics.
 
-use crate::{FluidSettings, Particles};
+use crate::{FluidSettings, Particles, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
@@ -14,9 +14,10 @@ use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, Wendl
 /// hydrostatics instead (not the paper's):
 /// `ρ_i = Σ_j (ρ_j − ρ^H_ji) (m_j/ρ_j) W_ij / Σ_j (m_j/ρ_j) W_ij`, with
 /// `ρ^H_ji` the density difference of water at rest from `i` to `j`
-/// ([`Hydrostatic`]; the idea is δ-SPH's, Fourtakas et al. 2019). Eq. 7–8 is the same sum without `ρ^H_ji`; at a free surface its
-/// truncated kernel reaches only deeper, denser water and raises the surface
-/// density, which compresses the surface water. With the correction a column
+/// ([`Hydrostatic`]; the idea is δ-SPH's, Fourtakas et al. 2019). Eq. 7–8
+/// is the same sum without `ρ^H_ji`; at a free surface its truncated kernel
+/// reaches only deeper, denser water and raises the surface density, which
+/// compresses the surface water. With the correction a column
 /// at rest keeps its densities exactly.
 ///
 /// Writes the new densities into `out` (a gather, so the result does not
@@ -40,13 +41,12 @@ pub fn shepard_densities(
     }
 }
 
-/// What the hydrostatic density difference needs: `ρ0`, the Tait `B`, `γ`
-/// and gravity.
+/// What the hydrostatic density difference needs: the equation of state,
+/// `ρ0` and gravity.
 #[derive(Debug, Clone, Copy)]
 pub struct Hydrostatic {
+    eos: Tait,
     rho0: f64,
-    tait_b: f64,
-    gamma: f64,
     gravity: DVec2,
 }
 
@@ -54,23 +54,21 @@ impl Hydrostatic {
     /// The fluid's constants.
     pub fn of(s: &FluidSettings) -> Self {
         Self {
+            eos: Tait::new(s.rho0, s.c0, s.gamma),
             rho0: s.rho0,
-            tait_b: s.tait_b(),
-            gamma: s.gamma,
             gravity: s.gravity,
         }
     }
 
     /// `ρ^H_ji`: the Tait density at `p_i + ρ0 g·r_ji` less `ρ_i`, for
-    /// `r_ji = r_j − r_i`, with `stiffness_i = (ρ_i/ρ0)^γ = 1 + p_i/B`. It
-    /// is the density difference of water at rest between the two places,
-    /// exact at any depth; δ-SPH's
-    /// [`hydrostatic_density_difference`](crate::density_diffusion::hydrostatic_density_difference) is its
-    /// linearisation about `p_i = 0` (off by 3% of the filter's surface
-    /// correction 0.2 m down, which is why it is not used here).
-    fn difference(&self, rho_i: f64, stiffness_i: f64, r_ji: DVec2) -> f64 {
-        let base = (stiffness_i + self.rho0 * self.gravity.dot(r_ji) / self.tait_b).max(0.0);
-        self.rho0 * base.powf(1.0 / self.gamma) - rho_i
+    /// `r_ji = r_j − r_i` and `p_i` the pressure of `ρ_i` (Eq. 9). It is the
+    /// density difference of water at rest between the two places, exact at
+    /// any depth; δ-SPH's
+    /// [`hydrostatic_density_difference`](crate::density_diffusion::hydrostatic_density_difference)
+    /// is its linearisation about `p_i = 0` (off by 3% of the filter's
+    /// surface correction 0.2 m down, which is why it is not used here).
+    fn difference(&self, rho_i: f64, p_i: f64, r_ji: DVec2) -> f64 {
+        self.eos.density(p_i + self.rho0 * self.gravity.dot(r_ji)) - rho_i
     }
 }
 
@@ -93,7 +91,7 @@ fn shepard_with<K: Kernel>(
             .map(|i| {
                 let mut num = mass[i] * w0;
                 let mut den = mass[i] / rho[i] * w0;
-                let stiffness_i = hydrostatic.map_or(1.0, |hs| (rho[i] / hs.rho0).powf(hs.gamma));
+                let p_i = hydrostatic.map_or(0.0, |hs| hs.eos.pressure(rho[i]));
                 for &j in list.neighbours(i) {
                     let j = j as usize;
                     let r_ij = bbox.min_image(pos[i] - pos[j]);
@@ -104,7 +102,7 @@ fn shepard_with<K: Kernel>(
                         num += mass[j] * w;
                         den += volume_w;
                         if let Some(hs) = &hydrostatic {
-                            num -= hs.difference(rho[i], stiffness_i, -r_ij) * volume_w;
+                            num -= hs.difference(rho[i], p_i, -r_ij) * volume_w;
                         }
                     }
                 }
@@ -116,7 +114,7 @@ fn shepard_with<K: Kernel>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{NeighbourCache, Tait};
+    use crate::NeighbourCache;
 
     /// A column at rest, periodic in x, 10 particles deep, with Tait
     /// densities of the hydrostatic pressure; the filter's new densities.
