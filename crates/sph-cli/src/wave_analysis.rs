@@ -8,11 +8,13 @@
 //! they are 0.05–0.45 wavelengths apart, Goda & Suzuki (1976) split the
 //! incident and reflected waves.
 
-use crate::case::{self, Case};
+use crate::case::{self, Case, Probe};
+use crate::output::snapshot::{fluid_volume, snapshot_files};
 use crate::validate::{column, read_csv};
 use anyhow::{Context, Result};
 use serde::Serialize;
 use sph_waves::dispersion::LinearWave;
+use sph_waves::mean_flow::{generation_set_down, stokes_volume_flux};
 use sph_waves::paddle::PaddleStroke;
 use sph_waves::reflection::{goda_suzuki, harmonic_fit};
 use std::f64::consts::TAU;
@@ -78,6 +80,26 @@ pub struct WaveReport {
     pub gauges: Vec<GaugeWave>,
     /// Per consecutive pair.
     pub pairs: Vec<GaugePair>,
+    /// At each snapshot `(t, ΔV/V₀ · d)`: the change of the level the fluid's
+    /// volume `Σ m/ρ` gives the still flume, m. Density changes move it;
+    /// waves and currents do not.
+    pub volume_level: Vec<(f64, f64)>,
+    /// The mean-level change the gauges should see from first-order
+    /// generation, `−q/√(gd)` for the target height, m (see
+    /// [`sph_waves::mean_flow`]).
+    pub generation_set_down: Option<f64>,
+    /// The Stokes drift's volume flux `gH²/(8C)` for the target height, m²/s.
+    pub stokes_flux: Option<f64>,
+}
+
+impl WaveReport {
+    /// The largest |change| of the volume level over the run, m.
+    pub fn volume_level_drift(&self) -> f64 {
+        self.volume_level
+            .iter()
+            .map(|&(_, l)| l.abs())
+            .fold(0.0, f64::max)
+    }
 }
 
 /// Analyses the surface gauges of the run in `dir`.
@@ -141,6 +163,9 @@ pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
     let pairs = (1..gauges.len())
         .map(|j| pair(&gauges[j - 1], &gauges[j], fits[j - 1], fits[j], theory.k))
         .collect();
+    let volume_level = volume_level(&case, dir, (&header, &rows), depth)?;
+    let stokes_flux = target_height.map(|h| stokes_volume_flux(h, theory.celerity, g));
+    let generation_set_down = stokes_flux.map(|q| generation_set_down(q, depth, g));
     Ok(WaveReport {
         period,
         depth,
@@ -149,7 +174,44 @@ pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
         window,
         gauges,
         pairs,
+        volume_level,
+        generation_set_down,
+        stokes_flux,
     })
+}
+
+/// `(t, (V/V₀ − 1) d)` over the run, `V = Σ m/ρ` over the fluid: from the
+/// case's `Volume` probe where it has one, else from the snapshots (a run
+/// made before the probe existed); empty when neither is there.
+fn volume_level(
+    case: &Case,
+    dir: &Path,
+    probes: (&[String], &[Vec<f64>]),
+    depth: f64,
+) -> Result<Vec<(f64, f64)>> {
+    let probe = case.probes.iter().find_map(|p| match p {
+        Probe::Volume { name } => Some(name),
+        _ => None,
+    });
+    let volumes: Vec<(f64, f64)> = match probe {
+        Some(name) => {
+            let (header, rows) = probes;
+            let t = column(header, rows, "t")?;
+            let v = column(header, rows, name)?;
+            t.into_iter().zip(v).collect()
+        }
+        None => snapshot_files(&dir.join("snapshots"))
+            .iter()
+            .map(|p| fluid_volume(p))
+            .collect::<Result<_>>()?,
+    };
+    let Some(&(_, v0)) = volumes.first() else {
+        return Ok(Vec::new());
+    };
+    Ok(volumes
+        .into_iter()
+        .map(|(t, v)| (t, (v / v0 - 1.0) * depth))
+        .collect())
 }
 
 /// Period, depth and target height: the command line's, else the paddle's.
@@ -219,6 +281,19 @@ pub fn format_report(r: &WaveReport) -> String {
             g.x,
             g.height,
             1e3 * g.mean_change
+        );
+    }
+    if let Some(&(t, last)) = r.volume_level.last() {
+        s += &format!(
+            "\nlevel from the fluid's volume: {:.2} mm at t = {t:.2} s, largest |change| {:.2} mm\n",
+            1e3 * last,
+            1e3 * r.volume_level_drift()
+        );
+    }
+    if let Some(sd) = r.generation_set_down {
+        s += &format!(
+            "set-down expected at the gauges from first-order generation: {:.2} mm\n",
+            1e3 * sd
         );
     }
     s += "\npair                       Δx (m)   L (m)   L/theory   H_I (m)   K_r\n";

@@ -13,12 +13,14 @@
 //! | piston paddle with a smooth ramp | [`paddle::PistonPaddle`] |
 //! | Goda–Suzuki two-gauge analysis | [`reflection::goda_suzuki`], [`reflection::harmonic_fit`] |
 //! | sponge layer, Eq. 19–21 | [`sponge::SpongeLayer`] |
+//! | Stokes drift flux, generation set-down | [`mean_flow::stokes_volume_flux`], [`mean_flow::generation_set_down`] |
 //! | free-surface gauge | [`gauge::surface_height`] |
 //! | walls, bodies and sponges as one coupling | [`flume::Flume`] |
 
 pub mod dispersion;
 pub mod flume;
 pub mod gauge;
+pub mod mean_flow;
 pub mod paddle;
 pub mod reflection;
 pub mod sponge;

@@ -205,6 +205,14 @@ pub enum Probe {
     },
     /// The free-surface height on the vertical line at `x`, m.
     Surface(SurfaceGauge),
+    /// The fluid's volume `Σ m/ρ`, m² per metre of width. The particles'
+    /// masses never change, so this moves only with the density: its
+    /// relative change times the depth is the level change that compression
+    /// causes, whatever waves and currents do.
+    Volume {
+        /// Column name.
+        name: String,
+    },
     /// Velocity and pressure along a straight line, written at every output
     /// time to `lines/<name>.csv` (not to `probes.csv`).
     Line(LineProbe),

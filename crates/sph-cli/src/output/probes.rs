@@ -22,6 +22,7 @@ pub fn header(probes: &[Probe]) -> Vec<String> {
             }
             Probe::Pressure { name, .. } => cols.push(name.clone()),
             Probe::Surface(g) => cols.push(g.name.clone()),
+            Probe::Volume { name } => cols.push(name.clone()),
             Probe::Line(_) => {}
         }
     }
@@ -97,6 +98,7 @@ fn sample_with<K: Kernel>(
                 let height = surface_height(kernel, g.x, y0, y1, dy, &fluid.pos, &volumes, grid);
                 row.push(height.unwrap_or(f64::NAN));
             }
+            Probe::Volume { .. } => row.push(volumes.iter().sum()),
             Probe::Pressure {
                 point, body: on, ..
             } => {

@@ -188,6 +188,27 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
     })
 }
 
+/// The fluid's volume `Σ m/ρ` (m² per metre of width) in snapshot `path`,
+/// with the snapshot's time: `(t, V)`.
+pub fn fluid_volume(path: &Path) -> Result<(f64, f64)> {
+    let file = hdf5::File::open(path).with_context(|| format!("opening {}", path.display()))?;
+    let nf = file.attr("fluid_count")?.read_scalar::<u64>()? as usize;
+    let g = file.group("particles")?;
+    let rho: Vec<f64> = g.dataset("density")?.read_raw()?;
+    let mass: Vec<f64> = g.dataset("mass")?.read_raw()?;
+    let volume = mass.iter().zip(&rho).take(nf).map(|(m, r)| m / r).sum();
+    Ok((file.attr("time")?.read_scalar()?, volume))
+}
+
+/// The snapshots `snap_000000.h5, snap_000001.h5, …` in `dir`, up to the
+/// first missing one.
+pub fn snapshot_files(dir: &Path) -> Vec<PathBuf> {
+    (0..)
+        .map(|k| dir.join(snapshot_name(k)))
+        .take_while(|p| p.is_file())
+        .collect()
+}
+
 fn scalar<T: hdf5::H5Type>(loc: &hdf5::Location, name: &str, v: T) -> Result<()> {
     loc.new_attr::<T>().create(name)?.write_scalar(&v)?;
     Ok(())

@@ -167,7 +167,7 @@ fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
                 l.from = shift(l.from);
                 l.to = shift(l.to);
             }
-            Probe::Body { .. } => {}
+            Probe::Body { .. } | Probe::Volume { .. } => {}
         }
     }
     for s in &mut case.sponges {
