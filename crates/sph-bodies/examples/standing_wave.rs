@@ -13,7 +13,8 @@
 //! periods. Printed every twentieth of a period: t/T, kinetic and potential
 //! energy over the initial kinetic energy, their sum, and the projection `q`
 //! of the velocity field on the initial one (1 at the start; an undamped wave
-//! swings between +1 and −1 each period).
+//! swings between +1 and −1 each period), and the level change the fluid's
+//! volume `Σ m/ρ` gives, `(V/V₀ − 1) d` in mm.
 //!
 //! Keys (defaults in brackets): depth [0.3], length [0.96], amp [0.0231],
 //! c0 [20], nu [1e-6], periods [6], settle [1], periodic [0], cfl [0.25],
@@ -154,6 +155,10 @@ fn main() -> Result<(), String> {
         num / den
     };
     let pe = |pos: &[DVec2]| -> f64 { pos.iter().zip(&mass).map(|(x, m)| m * g * x.y).sum() };
+    let volume = |pp: &sph_fluid::Particles| -> f64 {
+        pp.mass.iter().zip(&pp.rho).map(|(m, r)| m / r).sum()
+    };
+    let v0 = volume(&p);
     let pe0 = pe(&p.pos);
     let e0 = p.kinetic_energy();
     // Linear theory: energy per unit width of a standing wave = rho g a^2 / 4 * width
@@ -171,12 +176,13 @@ fn main() -> Result<(), String> {
             let ek = pp.kinetic_energy();
             let ep = pe(&pp.pos) - pe0;
             println!(
-                "{:.4} {:.5} {:.5} {:.5} {:.5}",
+                "{:.4} {:.5} {:.5} {:.5} {:.5} {:.4}",
                 (t - t_start) / period,
                 ek / e0,
                 ep / e0,
                 (ek + ep) / e0,
-                project(pp)
+                project(pp),
+                1e3 * (volume(pp) / v0 - 1.0) * depth
             );
             next += period / 20.0;
         }

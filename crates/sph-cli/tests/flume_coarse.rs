@@ -62,4 +62,20 @@ fn the_coarse_flume_makes_its_wave_and_the_sponge_absorbs_it() {
         "reflection {k_r:.3} over {} pairs",
         reflection.len()
     );
+    // Mass: the masses are fixed, so the fluid's volume Σ m/ρ (the `volume`
+    // probe) is the flume's mean level times its length, and it moves only
+    // with the density. The 1 mm over the run; δρ/ρ0 of 1e-3 (a
+    // hundredth of the Tait equation's 1% design compression) would be
+    // 0.9 mm. Measured 0.15 mm here.
+    let drift = report.volume_level_drift();
+    println!(
+        "largest change of the level from the volume {:.3} mm",
+        1e3 * drift
+    );
+    assert!(
+        report.volume_level.len() > 700 && drift < 1e-3,
+        "the level from the fluid's volume moved {:.3} mm ({} samples)",
+        1e3 * drift,
+        report.volume_level.len()
+    );
 }

@@ -104,6 +104,14 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         Tier::Full => 0.05,
         Tier::Quick => 0.10,
     };
+    let level_max = match tier {
+        Tier::Full => 1.0,
+        Tier::Quick => 0.15 * dx * 1e3,
+    };
+    let set_down = report.generation_set_down.unwrap_or(0.0);
+    let gauge_residual = (f.gauge_level.0 - set_down)
+        .abs()
+        .max((f.gauge_level.1 - set_down).abs());
     let checks = vec![
         Check::within(
             "H at 1 L / target H",
@@ -132,6 +140,18 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             fb.reflection.0 / f.reflection.0,
             (3.0, f64::INFINITY),
             "the sponge is what absorbs: the bare end wall must reflect several times more",
+        ),
+        Check::at_most(
+            "largest |gauge mean level change − set-down of generation| (mm)",
+            1e3 * gauge_residual,
+            level_max,
+            if tier == Tier::Full {
+                "the issue's 1 mm, less the set-down q/√(gd) that first-order generation causes"
+            } else {
+                "0.15 dx: the t = 0 reference is the initial lattice's surface, which a gauge reads \
+                 to 0.1 dx (its test), and the lattice settles by some tenths of a millimetre \
+                 before the first wave arrives"
+            },
         ),
         Check::at_most(
             "largest change of the mean level from the fluid's volume (mm)",
@@ -269,9 +289,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
          (S/2) sin ωt puts no net volume in, while the wave train carries the Stokes drift's \
          q = gH²/(8C) = {:.3e} m²/s downstream, and the long wave that carries the return current \
          −q/d lowers the level by q/√(gd) = {} mm (`sph_waves::mean_flow`; the set-down of \
-         first-order generation). At dx = 0.02 m the gauges read a further 2–3 mm below that; a \
-         gauge's C = 0.5 crossing on a disordered surface is not the lattice's, and the \
-         difference is not explained in full (docs/waves.md).\n\n",
+         first-order generation); the check below compares the gauges with it. What is left is \
+         not the fluid's volume; docs/waves.md, \"The mean level\", has what is known.\n\n",
         fmt(f.wavelength),
         fmt(fb.wavelength),
         fmt(f.reflection.0),
