@@ -158,7 +158,7 @@ fn main() -> Result<(), String> {
     let volume = |pp: &sph_fluid::Particles| -> f64 {
         pp.mass.iter().zip(&pp.rho).map(|(m, r)| m / r).sum()
     };
-    let v0 = volume(&p);
+    let v0 = volume(p);
     let pe0 = pe(&p.pos);
     let e0 = p.kinetic_energy();
     // Linear theory: energy per unit width of a standing wave = rho g a^2 / 4 * width
