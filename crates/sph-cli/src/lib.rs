@@ -115,6 +115,11 @@ struct ValidateArgs {
     /// published one case at a time.
     #[arg(long = "only", value_name = "CASE")]
     only: Vec<String>,
+    /// Override a field of every case the suites run, after their own
+    /// settings: `--set fluid.kernel=WendlandC2` (repeatable; as for `run`).
+    /// Runs made so are reused only by a validation with the same overrides.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
 }
 
 #[derive(Debug, Args)]
@@ -306,7 +311,16 @@ where
                 args.suites
             };
             in_pool(args.threads, || {
-                validate::validate(args.tier, &suites, &args.only, &out, stop)
+                validate::validate(
+                    args.tier,
+                    &suites,
+                    &validate::Selection {
+                        only: args.only,
+                        sets: args.sets,
+                    },
+                    &out,
+                    stop,
+                )
             })
         }
     }

@@ -67,6 +67,17 @@ pub struct Runner {
     pub stop: Arc<AtomicBool>,
     /// `--only`: the bundled cases to run (empty: all of them).
     pub only: Vec<String>,
+    /// `--set`: overrides applied to every case after the suite's own.
+    pub sets: Vec<String>,
+}
+
+/// What of the suites to run: `--only` and `--set`.
+#[derive(Debug, Clone, Default)]
+pub struct Selection {
+    /// The bundled cases to run (empty: all of them).
+    pub only: Vec<String>,
+    /// Overrides applied to every case after the suite's own.
+    pub sets: Vec<String>,
 }
 
 impl Runner {
@@ -76,6 +87,7 @@ impl Runner {
             out,
             stop,
             only: Vec::new(),
+            sets: Vec::new(),
         }
     }
 
@@ -89,7 +101,11 @@ impl Runner {
         let path = case::find_case(name, &crate::cases_dir()).map_err(anyhow::Error::msg)?;
         let (mut c, _) = case::load_case_file(&path)?;
         c.fluid.dx = dx;
-        for s in sets {
+        for s in sets
+            .iter()
+            .copied()
+            .chain(self.sets.iter().map(String::as_str))
+        {
             c = crate::overrides::apply_set(&c, s)?;
         }
         case::build::check(&c)
@@ -203,16 +219,18 @@ pub fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Result<Vec<f6
 pub fn validate(
     tier: Tier,
     suites: &[Suite],
-    only: &[String],
+    selection: &Selection,
     out: &Path,
     stop: Arc<AtomicBool>,
 ) -> Result<()> {
+    let only = &selection.only;
     for o in only {
         case::find_case(o, &crate::cases_dir()).map_err(|e| anyhow::anyhow!("--only {o}: {e}"))?;
     }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runner = Runner {
-        only: only.to_vec(),
+        only: only.clone(),
+        sets: selection.sets.clone(),
         ..Runner::new(out.to_path_buf(), stop)
     };
     let mut sections = Vec::new();
@@ -237,7 +255,11 @@ pub fn validate(
             format!(" --suite {}", name.unwrap_or_default())
         })
         .collect();
-    let only_flags: String = only.iter().map(|o| format!(" --only {o}")).collect();
+    let only_flags: String = only
+        .iter()
+        .map(|o| format!(" --only {o}"))
+        .chain(selection.sets.iter().map(|s| format!(" --set {s}")))
+        .collect();
     let mut md = format!(
         "Command: `sph-cli validate --tier {tier_name}{suite_flags}{only_flags}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
         env!("CARGO_PKG_VERSION")
@@ -286,7 +308,10 @@ mod tests {
         let err = validate(
             Tier::Quick,
             &[Suite::InWaves],
-            &["breakwater-c".to_string()],
+            &Selection {
+                only: vec!["breakwater-c".to_string()],
+                ..Selection::default()
+            },
             &out,
             stop,
         )
@@ -302,5 +327,18 @@ mod tests {
             ..Runner::new(out, Arc::new(AtomicBool::new(false)))
         };
         assert!(runner.includes("barge") && !runner.includes("breakwater-a"));
+    }
+
+    /// `--set` goes after the suite's own overrides, so it wins, and a bad
+    /// path is an error that names it.
+    #[test]
+    fn a_validation_override_applies_after_the_suites_own() {
+        let mut runner = Runner::new(PathBuf::from("unused"), Arc::new(AtomicBool::new(false)));
+        runner.sets = vec!["fluid.c0=33".into(), "time.end=2.5".into()];
+        let c = runner.case("flume", 0.05, &["time.end=1.0"]).unwrap();
+        assert_eq!((c.fluid.c0, c.time.end), (33.0, 2.5));
+        runner.sets = vec!["fluid.speed=1".into()];
+        let err = runner.case("flume", 0.05, &[]).unwrap_err();
+        assert!(format!("{err:#}").contains("no field `speed`"), "{err:#}");
     }
 }
