@@ -281,11 +281,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
          theory (with the sponge), {} (without). Reflection coefficient, mean (largest) over the \
          pairs from 1 L on: {} ({}) with the sponge, {} ({}) without. Mass: the particles \
          and their masses never change, and a particle leaving the domain stops a run, so the \
-         fluid mass is conserved exactly; the mean level is what can drift (density changes), \
-         and the table shows it at each gauge.\n\n\
+         fluid mass is conserved exactly; its volume is what can drift (density changes).\n\n\
          **Mean level.** From the fluid's volume (the `volume` probe, `(V/V₀ − 1) d`), the level \
          moved by at most {} mm over the run (with the sponge) and {} mm (without). The gauges' \
-         mean levels moved by {} to {} mm. Those are not lost water: a piston moving as \
+         mean levels moved by {} to {} mm. A gauge need not follow the volume: a piston moving as \
          (S/2) sin ωt puts no net volume in, while the wave train carries the Stokes drift's \
          q = gH²/(8C) = {:.3e} m²/s downstream, and the long wave that carries the return current \
          −q/d lowers the level by q/√(gd) = {} mm (`sph_waves::mean_flow`; the set-down of \
