@@ -22,7 +22,8 @@
 //! visc=art:A (Lo–Shao by default), ap=off, eps_pos [0.01], eps_neg [0.2]
 //! (the artificial pressure's ε for p ≥ 0 and p < 0), shift=A (Lind), law=mod|pressure
 //! (the latter with three layers of wall particles),
-//! beta [2], alpha_scale [1].
+//! beta [2], alpha_scale [1], wallfilter [0] (1: `Pressure` walls take part in
+//! the Shepard filter).
 
 use glam::DVec2;
 use sph_bodies::scenes::hydrostatic_block;
@@ -108,6 +109,7 @@ fn main() -> Result<(), String> {
     let mass: Vec<f64> = p.mass.clone();
     let mut bs = BoundarySettings::for_depth(depth, g);
     bs.beta = get("beta", 2.0)?;
+    bs.pressure_walls_in_filter = get("wallfilter", 0.0)? != 0.0;
     bs.alpha *= get("alpha_scale", 1.0)?;
     let mut bodies = make_bodies(&s, bs, width, depth, law, periodic)?;
     let bbox = if periodic {

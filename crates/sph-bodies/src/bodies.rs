@@ -12,6 +12,7 @@ use sph_fluid::kernels::{
     CubicSpline, Kernel, KernelKind, Permutation, WendlandC2, WendlandQuintic1D, parallel_copy,
 };
 use sph_fluid::momentum::pressure_pair;
+use sph_fluid::shepard::ShepardSum;
 use sph_fluid::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
 use sph_fluid::{Coupling, FluidRates, FluidSettings, HookError, Stage, Tait, Viscosity};
 
@@ -559,6 +560,51 @@ impl Bodies {
     /// Each solid particle's share of its fluid neighbours' concentration
     /// gradient, `(m_b/ρ0) ∇_i W_ib` (Lind et al. 2012, Eq. 7, with the wall
     /// counted as the fluid it displaces).
+    /// Each `Pressure` wall particle's share of its fluid neighbours'
+    /// Shepard sums (Eq. 7–8): `(i, ρ_b V_b W_ib, V_b W_ib)`, with `ρ_b` the
+    /// density of the pressure it extrapolates (Adami et al. 2012, Eq. 27)
+    /// and `V_b = m_b/ρ0` the water it stands for. From the last stage's
+    /// pressures, one list per chunk, in chunk order.
+    fn wall_shepard_shares<K: Kernel>(
+        &self,
+        kernel: K,
+        stage: &Stage<'_>,
+    ) -> Vec<Vec<(u32, f64, f64)>> {
+        let fluid = stage.particles;
+        let s = stage.settings;
+        let support = kernel.support_radius();
+        let tait = Tait::new(s.rho0, s.c0, s.gamma);
+        let sp = &self.particles;
+        self.chunks
+            .par_iter()
+            .with_max_len(1)
+            .filter(|c| self.bodies[c.body].force_law == ForceLaw::Pressure)
+            .map(|chunk| {
+                let body_force =
+                    self.gravity - self.bodies[chunk.body].wall_acceleration(stage.time);
+                let mut part = Vec::new();
+                for b in chunk.range.clone() {
+                    let mut sums = PressureSums::default();
+                    let first = part.len();
+                    stage
+                        .grid
+                        .for_each_within(&fluid.pos, sp.pos[b], support, |i, r_bi, r| {
+                            let w = kernel.value(r);
+                            sums.add(stage.pressure[i], fluid.rho[i], r_bi, w);
+                            part.push((i as u32, w, 0.0));
+                        });
+                    let rho_b = tait.density(sums.pressure(body_force));
+                    let volume = sp.mass[b] / s.rho0;
+                    for entry in &mut part[first..] {
+                        let w = entry.1;
+                        *entry = (entry.0, rho_b * volume * w, volume * w);
+                    }
+                }
+                part
+            })
+            .collect()
+    }
+
     fn solid_concentration<K: Kernel>(
         &self,
         kernel: K,
@@ -750,6 +796,25 @@ impl Coupling for Bodies {
         for part in &parts {
             for &(i, g) in part {
                 grad_c[i as usize] += g;
+            }
+        }
+    }
+
+    fn add_shepard_sums(&self, stage: &Stage<'_>, sums: &mut [ShepardSum]) {
+        if !self.settings.pressure_walls_in_filter {
+            return;
+        }
+        let h = stage.settings.h();
+        let parts = match stage.settings.kernel {
+            KernelKind::CubicSpline => self.wall_shepard_shares(CubicSpline::new(h), stage),
+            KernelKind::WendlandC2 => self.wall_shepard_shares(WendlandC2::new(h), stage),
+        };
+        // Scattered in a fixed order, so the result does not depend on the threads.
+        for part in &parts {
+            for &(i, mass_w, volume_w) in part {
+                let sum = &mut sums[i as usize];
+                sum.mass_w += mass_w;
+                sum.volume_w += volume_w;
             }
         }
     }

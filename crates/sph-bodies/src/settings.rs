@@ -16,6 +16,13 @@ pub struct BoundarySettings {
     /// tank of depth `D`, which lets the wall hold the hydrostatic pressure at
     /// the bottom with a gap of about `dx/β` ([`BoundarySettings::for_depth`]).
     pub alpha: f64,
+    /// Whether `Pressure` walls take part in the Shepard filter (Eq. 7–8)
+    /// with the density of their extrapolated pressure, as they do in the
+    /// fluid's Eq. 3–4. Off by default (the paper's filter sums over the
+    /// fluid only). Without them a fluid particle next to a wall averages
+    /// only the lighter water above it, which lowers its density; the water
+    /// then settles onto the floor (docs/waves.md, "The mean level").
+    pub pressure_walls_in_filter: bool,
 }
 
 impl Default for BoundarySettings {
@@ -30,6 +37,7 @@ impl BoundarySettings {
         Self {
             beta: 2.0,
             alpha: g * depth,
+            pressure_walls_in_filter: false,
         }
     }
 

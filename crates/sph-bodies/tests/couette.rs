@@ -47,6 +47,7 @@ fn the_steady_profile_is_linear_with_the_no_slip_lines_at_the_first_wall_rows() 
     let boundary = BoundarySettings {
         beta: 2.0,
         alpha: 1.0,
+        ..BoundarySettings::default()
     };
     let specs = vec![
         wall("floor", 0.0, Surface::SolidRight, Dof::Fixed),

@@ -1,5 +1,6 @@
 //! How the upper crates take part in a step without the fluid naming them.
 
+use crate::shepard::ShepardSum;
 use crate::{FluidRates, FluidSettings, HookError, Particles};
 use glam::DVec2;
 use sph_kernels::{CellGrid, GridBox, Permutation};
@@ -83,6 +84,11 @@ pub trait Coupling: Send {
     /// and is shifted into it. `grad_c` holds the fluid's own sum, one entry
     /// per fluid particle.
     fn add_concentration_gradient(&self, _stage: &Stage<'_>, _grad_c: &mut [DVec2]) {}
+
+    /// Adds the solids' share to the Shepard filter's sums (Eq. 7–8), one
+    /// entry per fluid particle, which hold the fluid's own sums. Walls that
+    /// carry a density can fill the kernel that they truncate.
+    fn add_shepard_sums(&self, _stage: &Stage<'_>, _sums: &mut [ShepardSum]) {}
 
     /// The fluid particles were reordered by `perm` (new `k` ← old `perm[k]`);
     /// a coupling that keeps per-fluid-particle data reorders it too.

@@ -9,7 +9,7 @@
 //! | artificial pressure (Monaghan 2000) | [`artificial_pressure`] |
 //! | Tait equation of state, Eq. 9 | [`Tait`] |
 //! | Lo & Shao viscosity, Eq. 10 | [`viscosity::LoShao`] |
-//! | Shepard filter, Eq. 7–8 | [`shepard::shepard_densities`] |
+//! | Shepard filter, Eq. 7–8 | [`shepard::shepard_sums`], [`shepard::ShepardSum`] |
 //! | RK4 | [`Solver::step`] |
 //!
 //! It stands on [`sph_kernels`] and names no crate above it; boundaries,

@@ -6,30 +6,53 @@ use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
 
-/// Re-initialises the densities with the zero-order Shepard filter,
-/// Eq. 7–8: `ρ_i = Σ_j m_j W̃_ij`, `W̃_ij = W_ij / Σ_j W_ij m_j/ρ_j`, where the
-/// sums run over the neighbours and `i` itself.
+/// The two sums of the zero-order Shepard filter for one particle, Eq. 7–8:
+/// `Σ_j m_j W_ij` and `Σ_j (m_j/ρ_j) W_ij`; their ratio is the new density.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ShepardSum {
+    /// `Σ_j m_j W_ij` (with the hydrostatic correction, if any).
+    pub mass_w: f64,
+    /// `Σ_j (m_j/ρ_j) W_ij`.
+    pub volume_w: f64,
+}
+
+impl ShepardSum {
+    /// Adds a neighbour of mass `m` and density `rho` at kernel weight `w`.
+    #[inline]
+    pub fn add(&mut self, m: f64, rho: f64, w: f64) {
+        self.mass_w += m * w;
+        self.volume_w += m / rho * w;
+    }
+
+    /// Eq. 7–8: `ρ_i = Σ_j m_j W̃_ij` with `W̃_ij = W_ij / Σ_j W_ij m_j/ρ_j`.
+    pub fn density(&self) -> f64 {
+        self.mass_w / self.volume_w
+    }
+}
+
+/// The zero-order Shepard filter's sums, Eq. 7–8, over each particle's
+/// fluid neighbours and itself, into `out` (a gather, so the result does not
+/// depend on the thread count). A coupling may add the walls' share
+/// ([`Coupling::add_shepard_sums`](crate::Coupling::add_shepard_sums)) before
+/// [`ShepardSum::density`] gives the new densities.
 ///
 /// With `hydrostatic`, the filter acts on the density's departure from
 /// hydrostatics instead (not the paper's):
 /// `ρ_i = Σ_j (ρ_j − ρ^H_ji) (m_j/ρ_j) W_ij / Σ_j (m_j/ρ_j) W_ij`, with
 /// `ρ^H_ji` the density difference of water at rest from `i` to `j`
 /// ([`Hydrostatic`]; the idea is δ-SPH's, Fourtakas et al. 2019). Eq. 7–8
-/// is the same sum without `ρ^H_ji`; at a free surface its truncated kernel
-/// reaches only deeper, denser water and raises the surface density, which
-/// compresses the surface water. With the correction a column
-/// at rest keeps its densities exactly.
-///
-/// Writes the new densities into `out` (a gather, so the result does not
-/// depend on the thread count); the caller swaps them in.
-pub fn shepard_densities(
+/// is the same sum without `ρ^H_ji`; where the kernel is truncated, at a
+/// free surface or a wall the filter does not see, it averages the density
+/// of water at other depths. With the correction a column at rest keeps its
+/// densities exactly.
+pub fn shepard_sums(
     kind: KernelKind,
     h: f64,
     hydrostatic: Option<Hydrostatic>,
     particles: &Particles,
     list: &NeighbourList,
     bbox: &GridBox,
-    out: &mut Vec<f64>,
+    out: &mut Vec<ShepardSum>,
 ) {
     match kind {
         KernelKind::CubicSpline => {
@@ -78,7 +101,7 @@ fn shepard_with<K: Kernel>(
     particles: &Particles,
     list: &NeighbourList,
     bbox: &GridBox,
-    out: &mut Vec<f64>,
+    out: &mut Vec<ShepardSum>,
 ) {
     let (pos, rho, mass) = (&particles.pos, &particles.rho, &particles.mass);
     let support2 = kernel.support_radius().powi(2);
@@ -89,8 +112,8 @@ fn shepard_with<K: Kernel>(
             .into_par_iter()
             .with_min_len(256)
             .map(|i| {
-                let mut num = mass[i] * w0;
-                let mut den = mass[i] / rho[i] * w0;
+                let mut sum = ShepardSum::default();
+                sum.add(mass[i], rho[i], w0);
                 let p_i = hydrostatic.map_or(0.0, |hs| hs.eos.pressure(rho[i]));
                 for &j in list.neighbours(i) {
                     let j = j as usize;
@@ -98,15 +121,14 @@ fn shepard_with<K: Kernel>(
                     let r2 = r_ij.length_squared();
                     if r2 < support2 {
                         let w = kernel.value(r2.sqrt());
-                        let volume_w = mass[j] / rho[j] * w;
-                        num += mass[j] * w;
-                        den += volume_w;
+                        sum.add(mass[j], rho[j], w);
                         if let Some(hs) = &hydrostatic {
-                            num -= hs.difference(rho[i], p_i, -r_ij) * volume_w;
+                            let volume_w = mass[j] / rho[j] * w;
+                            sum.mass_w -= hs.difference(rho[i], p_i, -r_ij) * volume_w;
                         }
                     }
                 }
-                num / den
+                sum
             }),
     );
 }
@@ -146,8 +168,8 @@ mod tests {
         cache.rebuild(&p.pos).unwrap();
         let mut out = Vec::new();
         let hs = hydrostatic.then(|| Hydrostatic::of(&s));
-        shepard_densities(s.kernel, s.h(), hs, &p, cache.list(), &bbox, &mut out);
-        (p.rho, out, pos)
+        shepard_sums(s.kernel, s.h(), hs, &p, cache.list(), &bbox, &mut out);
+        (p.rho, out.iter().map(ShepardSum::density).collect(), pos)
     }
 
     /// Eq. 7–8 raises the top row's density towards the deeper water's
@@ -164,6 +186,16 @@ mod tests {
         // The top row sits dx/2 below the surface, 0.12 kg/m³ above ρ0; its
         // kernel reaches water up to 2.66 dx deeper. Measured: raised by 0.164.
         assert!(raised > 0.1, "Eq. 7–8 raised the top row by {raised}");
+        // And the bottom row, with no wall below it in the sums, averages
+        // the lighter water above: lowered by as much (measured −0.164).
+        let lowered = (0..before.len())
+            .filter(|&k| pos[k].y < 0.02)
+            .map(|k| plain[k] - before[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            lowered < -0.1,
+            "Eq. 7–8 lowered the bottom row by {lowered}"
+        );
         let (before, corrected, _) = filtered(true);
         let worst = before
             .iter()

@@ -4,7 +4,7 @@ use crate::hooks::{Coupling, Stage};
 use crate::neighbours::NeighbourCache;
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 use crate::rk4::Rk4Buffers;
-use crate::shepard::{Hydrostatic, shepard_densities};
+use crate::shepard::{Hydrostatic, ShepardSum, shepard_sums};
 use crate::shifting::{concentration_gradient, shifting_diffusivity};
 use crate::timestep::TimeStep;
 use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
@@ -38,7 +38,7 @@ pub struct Solver {
     pub(crate) rk4: Rk4Buffers,
     pub(crate) clock: Clock,
     pub(crate) last_step: Option<TimeStep>,
-    density_scratch: Vec<f64>,
+    shepard_scratch: Vec<ShepardSum>,
     shift_scratch: Vec<DVec2>,
     /// Set by the RK4 stage update when it has already packed the pressure
     /// fields of the new state, to the largest displacement since the
@@ -75,7 +75,7 @@ impl Solver {
             rk4: Rk4Buffers::default(),
             clock: Clock::default(),
             last_step: None,
-            density_scratch: Vec::new(),
+            shepard_scratch: Vec::new(),
             shift_scratch: Vec::new(),
             prepared: None,
             unwrapped: false,
@@ -100,7 +100,7 @@ impl Solver {
             DensityFilter::Shepard { every } | DensityFilter::HydrostaticShepard { every }
                 if self.clock.step.is_multiple_of(u64::from(every)) =>
             {
-                self.apply_shepard_filter()?;
+                self.apply_shepard_filter(coupling)?;
             }
             _ => {}
         }
@@ -195,7 +195,7 @@ impl Solver {
         result.map_err(|source| self.hook_error(source))
     }
 
-    fn apply_shepard_filter(&mut self) -> Result<(), FluidError> {
+    fn apply_shepard_filter(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
@@ -203,16 +203,33 @@ impl Solver {
             DensityFilter::HydrostaticShepard { .. } => Some(Hydrostatic::of(&self.settings)),
             _ => None,
         };
-        shepard_densities(
+        let mut sums = std::mem::take(&mut self.shepard_scratch);
+        shepard_sums(
             self.settings.kernel,
             self.settings.h(),
             hydrostatic,
             &self.particles,
             self.neighbours.list(),
             self.neighbours.bbox(),
-            &mut self.density_scratch,
+            &mut sums,
         );
-        std::mem::swap(&mut self.particles.rho, &mut self.density_scratch);
+        // The last stage's pressures: what a wall extrapolates its own from.
+        let view = Stage {
+            time: self.clock.time,
+            index: 0,
+            particles: &self.particles,
+            pressure: &self.pressure.p,
+            grid: self.neighbours.grid(),
+            bbox: self.neighbours.bbox(),
+            settings: &self.settings,
+        };
+        coupling.add_shepard_sums(&view, &mut sums);
+        self.particles
+            .rho
+            .par_iter_mut()
+            .zip(sums.par_iter())
+            .for_each(|(rho, sum)| *rho = sum.density());
+        self.shepard_scratch = sums;
         Ok(())
     }
 
