@@ -142,15 +142,15 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             "the sponge is what absorbs: the bare end wall must reflect several times more",
         ),
         Check::at_most(
-            "largest |gauge mean level change − set-down of generation| (mm)",
+            "largest distance of a gauge's mean level change from the set-down of generation (mm)",
             1e3 * gauge_residual,
             level_max,
             if tier == Tier::Full {
                 "the issue's 1 mm, less the set-down q/√(gd) that first-order generation causes"
             } else {
-                "0.15 dx: the t = 0 reference is the initial lattice's surface, which a gauge reads \
-                 to 0.1 dx (its test), and the lattice settles by some tenths of a millimetre \
-                 before the first wave arrives"
+                "0.15 dx: a gauge reads the initial lattice's surface to 0.1 dx (its test), and at \
+                 this spacing the paper's Shepard filter lets the water settle onto the floor by \
+                 about 1 mm in the first 5 s (docs/waves.md, \"The mean level\")"
             },
         ),
         Check::at_most(
