@@ -3,6 +3,7 @@
 use crate::sponge::SpongeLayer;
 use sph_bodies::Bodies;
 use sph_bodies::fluid::kernels::Permutation;
+use sph_bodies::fluid::shepard::ShepardSum;
 use sph_bodies::fluid::{Coupling, FluidRates, HookError, Particles, Stage};
 
 /// A numerical wave flume: the walls and bodies (the paddle among them) and
@@ -53,6 +54,10 @@ impl Coupling for Flume {
 
     fn add_concentration_gradient(&self, stage: &Stage<'_>, grad_c: &mut [glam::DVec2]) {
         self.bodies.add_concentration_gradient(stage, grad_c);
+    }
+
+    fn add_shepard_sums(&self, stage: &Stage<'_>, sums: &mut [ShepardSum]) {
+        self.bodies.add_shepard_sums(stage, sums);
     }
 
     fn fluid_reordered(&mut self, perm: &Permutation) {
