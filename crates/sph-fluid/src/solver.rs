@@ -195,6 +195,21 @@ impl Solver {
         result.map_err(|source| self.hook_error(source))
     }
 
+    /// The fluid after a complete step, as the post-step filters show it to
+    /// a coupling: the pressures are the last stage's (what a wall
+    /// extrapolates its own from), the grid the last rebuild's.
+    fn settled_view(&self) -> Stage<'_> {
+        Stage {
+            time: self.clock.time,
+            index: 0,
+            particles: &self.particles,
+            pressure: &self.pressure.p,
+            grid: self.neighbours.grid(),
+            bbox: self.neighbours.bbox(),
+            settings: &self.settings,
+        }
+    }
+
     fn apply_shepard_filter(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
@@ -213,16 +228,7 @@ impl Solver {
             self.neighbours.bbox(),
             &mut sums,
         );
-        // The last stage's pressures: what a wall extrapolates its own from.
-        let view = Stage {
-            time: self.clock.time,
-            index: 0,
-            particles: &self.particles,
-            pressure: &self.pressure.p,
-            grid: self.neighbours.grid(),
-            bbox: self.neighbours.bbox(),
-            settings: &self.settings,
-        };
+        let view = self.settled_view();
         coupling.add_shepard_sums(&view, &mut sums);
         self.particles
             .rho
@@ -253,15 +259,7 @@ impl Solver {
             self.neighbours.bbox(),
             &mut grad_c,
         );
-        let view = Stage {
-            time: self.clock.time,
-            index: 0,
-            particles: &self.particles,
-            pressure: &self.pressure.p,
-            grid: self.neighbours.grid(),
-            bbox: self.neighbours.bbox(),
-            settings: &self.settings,
-        };
+        let view = self.settled_view();
         coupling.add_concentration_gradient(&view, &mut grad_c);
         let d = shifting_diffusivity(a, h, dt, &self.particles);
         let bbox = *self.neighbours.bbox();
