@@ -181,8 +181,9 @@ pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
 }
 
 /// `(t, (V/V₀ − 1) d)` over the run, `V = Σ m/ρ` over the fluid: from the
-/// case's `Volume` probe where it has one, else from the snapshots (a run
-/// made before the probe existed); empty when neither is there.
+/// case's `Volume` probe where `probes.csv` has its column, else from the
+/// snapshots (a run made before the probe existed, or a record written by
+/// hand); empty when neither is there.
 fn volume_level(
     case: &Case,
     dir: &Path,
@@ -193,13 +194,14 @@ fn volume_level(
         Probe::Volume { name } => Some(name),
         _ => None,
     });
-    let volumes: Vec<(f64, f64)> = match probe {
-        Some(name) => {
-            let (header, rows) = probes;
-            let t = column(header, rows, "t")?;
-            let v = column(header, rows, name)?;
-            t.into_iter().zip(v).collect()
-        }
+    let (header, rows) = probes;
+    let recorded = probe.and_then(|name| {
+        let t = column(header, rows, "t").ok()?;
+        let v = column(header, rows, name).ok()?;
+        Some(t.into_iter().zip(v).collect::<Vec<_>>())
+    });
+    let volumes: Vec<(f64, f64)> = match recorded {
+        Some(v) => v,
         None => snapshot_files(&dir.join("snapshots"))
             .iter()
             .map(|p| fluid_volume(p))
