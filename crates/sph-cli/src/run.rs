@@ -3,7 +3,7 @@
 use crate::case::{Case, build};
 use crate::output::lines::LineFiles;
 use crate::output::probes;
-use crate::output::snapshot::{read_restart, snapshot_name, write_snapshot};
+use crate::output::snapshot::{read_restart, snapshot_files, snapshot_name, write_snapshot};
 use crate::output::summary::Summary;
 use crate::output::xdmf::{Entry, write_xdmf};
 use anyhow::{Context, Result};
@@ -158,9 +158,7 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
 /// Continues from the last complete snapshot in `dir`.
 fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     let snap_dir = dir.join("snapshots");
-    let count = (0..)
-        .take_while(|&k| snap_dir.join(snapshot_name(k)).is_file())
-        .count();
+    let count = snapshot_files(&snap_dir).len();
     anyhow::ensure!(
         count > 0,
         "nothing to resume: {} has no snapshots",

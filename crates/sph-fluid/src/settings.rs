@@ -271,8 +271,8 @@ pub enum DensityFilter {
     },
     /// Not the paper's: the Shepard filter of the density's departure from
     /// hydrostatics, every `every` steps (`shepard.rs`). A column at rest is
-    /// left alone, so the truncated kernel at a free surface does not
-    /// compress the surface water as Eq. 7–8 does.
+    /// left alone, so the kernel truncated at a free surface or by a wall
+    /// does not bias the densities there as Eq. 7–8 does.
     HydrostaticShepard {
         /// Steps between filters.
         every: u32,

@@ -191,13 +191,15 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
 /// The fluid's volume `Σ m/ρ` (m² per metre of width) in snapshot `path`,
 /// with the snapshot's time: `(t, V)`.
 pub fn fluid_volume(path: &Path) -> Result<(f64, f64)> {
-    let file = hdf5::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let nf = file.attr("fluid_count")?.read_scalar::<u64>()? as usize;
-    let g = file.group("particles")?;
-    let rho: Vec<f64> = g.dataset("density")?.read_raw()?;
-    let mass: Vec<f64> = g.dataset("mass")?.read_raw()?;
-    let volume = mass.iter().zip(&rho).take(nf).map(|(m, r)| m / r).sum();
-    Ok((file.attr("time")?.read_scalar()?, volume))
+    let r = read_restart(path, &[])?;
+    let volume = r
+        .fluid
+        .mass
+        .iter()
+        .zip(&r.fluid.rho)
+        .map(|(m, rho)| m / rho)
+        .sum();
+    Ok((r.clock.time, volume))
 }
 
 /// The snapshots `snap_000000.h5, snap_000001.h5, …` in `dir`, up to the
