@@ -164,6 +164,28 @@ struct SolidChunk {
     scratch: Vec<(u32, DVec2, f64, f64)>,
 }
 
+/// The pressure a `Pressure` wall particle at `x_b` extrapolates from its
+/// fluid neighbours (Adami et al. 2012, Eq. 27, with `body_force = g − a_w`),
+/// calling `visit(i, r_bi, r, W, dW/dr)` for each neighbour on the way.
+fn extrapolated_pressure<K: Kernel>(
+    kernel: &K,
+    stage: &Stage<'_>,
+    x_b: DVec2,
+    body_force: DVec2,
+    mut visit: impl FnMut(usize, DVec2, f64, f64, f64),
+) -> f64 {
+    let fluid = stage.particles;
+    let mut sums = PressureSums::default();
+    stage
+        .grid
+        .for_each_within(&fluid.pos, x_b, kernel.support_radius(), |i, r_bi, r| {
+            let (w, dw) = kernel.value_and_derivative(r);
+            sums.add(stage.pressure[i], fluid.rho[i], r_bi, w);
+            visit(i, r_bi, r, w, dw);
+        });
+    sums.pressure(body_force)
+}
+
 /// `∇_i W_ib` of a fluid particle `i` and a solid particle `b`, from
 /// `r_bi = r_b − r_i`, its length and the kernel's `dW/dr` there (so
 /// `r_ib = −r_bi`); zero for coincident particles, which have no direction.
@@ -505,7 +527,6 @@ impl Bodies {
     ) {
         let fluid = stage.particles;
         let s = stage.settings;
-        let support = kernel.support_radius();
         let tait = Tait::new(s.rho0, s.c0, s.gamma);
         let p_bg = s.background_pressure;
         let sp = &self.particles;
@@ -516,17 +537,12 @@ impl Bodies {
         chunk.on_fluid.clear();
         for b in chunk.range.clone() {
             let (x_b, u_b) = (sp.pos[b], sp.vel[b]);
-            let mut sums = PressureSums::default();
             let near = &mut chunk.scratch;
             near.clear();
-            stage
-                .grid
-                .for_each_within(&fluid.pos, x_b, support, |i, r_bi, r| {
-                    let (w, dw) = kernel.value_and_derivative(r);
-                    sums.add(stage.pressure[i], fluid.rho[i], r_bi, w);
+            let p_b =
+                extrapolated_pressure(&kernel, stage, x_b, body_force, |i, r_bi, r, _, dw| {
                     near.push((i as u32, r_bi, r, dw));
                 });
-            let p_b = sums.pressure(body_force);
             let rho_b = tait.density(p_b);
             // The wall particle stands for its area dx·dx/β of water at ρ_b.
             let m_b = rho_b * sp.mass[b] / s.rho0;
@@ -570,9 +586,7 @@ impl Bodies {
         kernel: K,
         stage: &Stage<'_>,
     ) -> Vec<Vec<(u32, f64, f64)>> {
-        let fluid = stage.particles;
         let s = stage.settings;
-        let support = kernel.support_radius();
         let tait = Tait::new(s.rho0, s.c0, s.gamma);
         let sp = &self.particles;
         self.chunks
@@ -584,16 +598,17 @@ impl Bodies {
                     self.gravity - self.bodies[chunk.body].wall_acceleration(stage.time);
                 let mut part = Vec::new();
                 for b in chunk.range.clone() {
-                    let mut sums = PressureSums::default();
                     let first = part.len();
-                    stage
-                        .grid
-                        .for_each_within(&fluid.pos, sp.pos[b], support, |i, r_bi, r| {
-                            let w = kernel.value(r);
-                            sums.add(stage.pressure[i], fluid.rho[i], r_bi, w);
+                    let p_b = extrapolated_pressure(
+                        &kernel,
+                        stage,
+                        sp.pos[b],
+                        body_force,
+                        |i, _, _, w, _| {
                             part.push((i as u32, w, 0.0));
-                        });
-                    let rho_b = tait.density(sums.pressure(body_force));
+                        },
+                    );
+                    let rho_b = tait.density(p_b);
                     let volume = sp.mass[b] / s.rho0;
                     for entry in &mut part[first..] {
                         let w = entry.1;
