@@ -243,7 +243,7 @@ impl Bodies {
         specs: Vec<BodySpec>,
     ) -> Result<Self, BodyError> {
         settings
-            .validate()
+            .validate(fluid.h_over_dx)
             .map_err(|(field, reason)| BodyError::InvalidSetting { field, reason })?;
         let ds = fluid.dx / settings.beta;
         // m_b = ρ0 dx²/β: the fluid that one solid spacing of wall displaces
@@ -658,7 +658,7 @@ impl Bodies {
         a_fluid: &[DVec2],
     ) {
         let fluid = stage.particles;
-        let k1d = WendlandQuintic1D::new(kernel.h());
+        let k1d = WendlandQuintic1D::new(self.settings.repulsion_h(stage.settings.dx, kernel.h()));
         let support = kernel.support_radius();
         let rho0 = stage.settings.rho0;
         let sp = &self.particles;

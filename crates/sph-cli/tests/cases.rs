@@ -77,6 +77,21 @@ fn zero_or_negative_dx_is_rejected() {
 }
 
 #[test]
+fn a_repulsion_kernel_wider_than_the_fluids_is_rejected() {
+    let case = GOOD.replace(
+        "    fill:",
+        "    boundary: (repulsion_h_over_dx: Some(2.0)),\n    fill:",
+    );
+    let e = error_of(&case);
+    assert!(
+        e.contains("field `boundary.repulsion_h_over_dx`") && e.contains("at most"),
+        "{e}"
+    );
+    let ok = case.replace("Some(2.0)", "Some(1.0)");
+    parse_case(&ok, Path::new("good.ron")).unwrap();
+}
+
+#[test]
 fn fluid_outside_the_domain_is_rejected() {
     let e = error_of(&GOOD.replace("max: (0.1, 0.2))]", "max: (0.1, 0.5))]"));
     assert!(

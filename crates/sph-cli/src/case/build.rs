@@ -52,7 +52,7 @@ pub fn check(case: &Case) -> Result<(), Problem> {
         .validate()
         .map_err(|(f, m)| (format!("fluid.{f}"), m))?;
     case.boundary
-        .validate()
+        .validate(case.fluid.h_over_dx)
         .map_err(|(f, m)| (format!("boundary.{f}"), m))?;
     let d = &case.domain;
     finite("domain.min", d.min)?;
