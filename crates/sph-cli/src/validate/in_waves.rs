@@ -57,9 +57,9 @@ const BODIES: [WaveBody; 3] = [
         roll: true,
         // Draught 0.05 m: three spacings at 1/60 m.
         dx: (Some(1.0 / 60.0), 0.01),
-        // The barge moves from 1.8 L to 1.35 L from the paddle, and the
-        // sponge starts 1.2 m behind the last gauge instead of 2.9 m.
-        quick_cuts: &[(2.78, 1.0), (5.2, 1.68)],
+        // The case file's flume is already short (the barge 1.35 L from
+        // the paddle, the sponge 1.2 m behind the last gauge).
+        quick_cuts: &[],
         paper: &[
             ("roll amplitude", "9% / 19%"),
             ("PG2 peak pressure", "48% / 58%"),
@@ -565,30 +565,29 @@ mod tests {
     }
 
     #[test]
-    fn the_quick_barge_keeps_its_gauges_about_the_body() {
+    fn a_cut_moves_the_barge_and_its_gauges_and_keeps_the_sponge() {
         let c = load("barge");
-        let mut q = c.clone();
-        for &(x, len) in BODIES[0].quick_cuts {
-            q = cut_flume(q, x, len).unwrap();
-        }
+        let q = cut_flume(c.clone(), 1.0, 0.5).unwrap();
         crate::case::build::check(&q).unwrap();
-        // The barge and every gauge behind the first cut move by its length;
-        // the upstream pair does not move.
+        // The barge and every gauge behind the cut move by its length.
         let shift = |c: &Case| centre(c, "barge").unwrap().x;
-        assert_relative_eq!(shift(&c) - shift(&q), 1.0, epsilon = 1e-12);
+        assert_relative_eq!(shift(&c) - shift(&q), 0.5, epsilon = 1e-12);
         let xs = |c: &Case| -> Vec<f64> { c.surface_gauges().map(|g| g.x).collect() };
         let (a, b) = (xs(&c), xs(&q));
-        assert_eq!(&a[..2], &b[..2]);
-        for k in 2..4 {
-            assert_relative_eq!(a[k] - b[k], 1.0, epsilon = 1e-12);
+        for k in 0..a.len() {
+            assert_relative_eq!(a[k] - b[k], 0.5, epsilon = 1e-12);
         }
-        // The sponge keeps its width and ends where the flume now ends.
+        // The sponge keeps its width and ends where the flume now ends,
+        // behind the last gauge.
         assert_relative_eq!(q.sponges[0].end, q.fill[0].max.x, epsilon = 1e-12);
-        assert_relative_eq!(c.fill[0].max.x - q.fill[0].max.x, 2.68, epsilon = 1e-12);
+        assert_relative_eq!(c.fill[0].max.x - q.fill[0].max.x, 0.5, epsilon = 1e-12);
         assert!(q.sponges[0].end - q.sponges[0].width > b[4]);
-        // A cut through the body is refused.
-        assert!(cut_flume(c.clone(), 4.0, 0.5).is_err());
-        assert!(cut_flume(c, 3.5, 0.5).is_err(), "the front gauge at 3.81 m");
+        // A cut through the body or a gauge is refused.
+        assert!(cut_flume(c.clone(), 3.0, 0.5).is_err());
+        assert!(
+            cut_flume(c, 2.79, 0.05).is_err(),
+            "the front gauge at 2.81 m"
+        );
     }
 
     #[test]
