@@ -334,16 +334,21 @@ fn resident_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// Runs `f` on `threads` worker threads, or on rayon's default pool.
+/// Runs `f` on a pool of `threads` worker threads (default: rayon's choice,
+/// one per core or `RAYON_NUM_THREADS`). `f` itself runs on one of the
+/// workers, so each parallel loop of a step is a join among the workers:
+/// called from outside a pool, every loop would be injected into it and the
+/// caller woken afterwards, which costs a 10k-particle run 8–15% of its
+/// speed (docs/performance.md, step 7).
 fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<R> + Send) -> Result<R> {
-    match threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .context("building the thread pool")?
-            .install(f),
-        None => f(),
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
     }
+    builder
+        .build()
+        .context("building the thread pool")?
+        .install(f)
 }
 
 fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
