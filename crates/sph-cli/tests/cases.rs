@@ -84,7 +84,9 @@ fn a_repulsion_kernel_wider_than_the_fluids_is_rejected() {
     );
     let e = error_of(&case);
     assert!(
-        e.contains("field `boundary.repulsion_h_over_dx`") && e.contains("at most"),
+        e.starts_with("bad.ron:5:")
+            && e.contains("field `boundary.repulsion_h_over_dx`")
+            && e.contains("at most"),
         "{e}"
     );
     let ok = case.replace("Some(2.0)", "Some(1.0)");
