@@ -481,3 +481,25 @@ fn check(case: &case::Case) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::in_pool;
+
+    /// A case runs on one of its pool's workers, with or without
+    /// `--threads`, so a step's parallel loops are joins among the workers
+    /// and not injections from outside the pool.
+    #[test]
+    fn a_run_executes_on_a_worker_of_its_pool() {
+        for threads in [None, Some(1), Some(2)] {
+            let (index, count) = in_pool(threads, || {
+                Ok((rayon::current_thread_index(), rayon::current_num_threads()))
+            })
+            .unwrap();
+            assert!(index.is_some(), "{threads:?}: not on a worker");
+            if let Some(n) = threads {
+                assert_eq!(count, n);
+            }
+        }
+    }
+}
