@@ -70,6 +70,85 @@ impl NeighbourLanes {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+impl NeighbourLanes {
+    /// [`NeighbourLanes::gather`] with AVX-512: each neighbour's
+    /// [`PairInput`] is one 64-byte register, and the eight are transposed
+    /// into the eight fields in 24 shuffles, where the portable gather
+    /// assembles every field lane by lane (64 loads and inserts). The same
+    /// values, bit for bit.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have AVX-512F. Not a `#[target_feature]` function, so
+    /// that it inlines into the pair loop's AVX-512 clone (a target-feature
+    /// function would stay a call); the intrinsics inline there.
+    #[inline(always)]
+    pub unsafe fn gather_avx512(packed: &[PairInput], chunk: &[u32], own: u32) -> Self {
+        use std::arch::x86_64::*;
+        debug_assert!(chunk.len() <= LANES);
+        let mut idx = [own; LANES];
+        for (d, &j) in idx.iter_mut().zip(chunk) {
+            *d = j;
+        }
+        let last = packed.len() - 1;
+        let row = |l: usize| {
+            let p: &PairInput = &packed[(idx[l] as usize).min(last)];
+            // SAFETY: `PairInput` is `repr(C, align(64))` and eight `f64`s,
+            // so `p` is a valid, aligned 64-byte load; AVX-512F as above.
+            unsafe { _mm512_load_pd(p as *const PairInput as *const f64) }
+        };
+        // SAFETY (for every intrinsic below): the caller guarantees AVX-512F.
+        unsafe {
+            let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
+            let (r4, r5, r6, r7) = (row(4), row(5), row(6), row(7));
+            // Pairs of rows interleaved: t0 = [r0.0, r1.0, r0.2, r1.2, …].
+            let t0 = _mm512_unpacklo_pd(r0, r1);
+            let t1 = _mm512_unpackhi_pd(r0, r1);
+            let t2 = _mm512_unpacklo_pd(r2, r3);
+            let t3 = _mm512_unpackhi_pd(r2, r3);
+            let t4 = _mm512_unpacklo_pd(r4, r5);
+            let t5 = _mm512_unpackhi_pd(r4, r5);
+            let t6 = _mm512_unpacklo_pd(r6, r7);
+            let t7 = _mm512_unpackhi_pd(r6, r7);
+            // Four rows: u0 = [r0..r3 field 0, r0..r3 field 4].
+            let lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+            let hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+            let u0 = _mm512_permutex2var_pd(t0, lo, t2);
+            let u1 = _mm512_permutex2var_pd(t0, hi, t2);
+            let u2 = _mm512_permutex2var_pd(t1, lo, t3);
+            let u3 = _mm512_permutex2var_pd(t1, hi, t3);
+            let u4 = _mm512_permutex2var_pd(t4, lo, t6);
+            let u5 = _mm512_permutex2var_pd(t4, hi, t6);
+            let u6 = _mm512_permutex2var_pd(t5, lo, t7);
+            let u7 = _mm512_permutex2var_pd(t5, hi, t7);
+            // Eight rows: the low halves of u0 and u4 are field 0, the high
+            // halves field 4, and so on.
+            let field = |a, b, high: bool| -> [f64; LANES] {
+                let v = if high {
+                    _mm512_shuffle_f64x2::<0xEE>(a, b)
+                } else {
+                    _mm512_shuffle_f64x2::<0x44>(a, b)
+                };
+                let mut out = [0.0; LANES];
+                // `out` is eight `f64`s; an unaligned store.
+                _mm512_storeu_pd(out.as_mut_ptr(), v);
+                out
+            };
+            Self {
+                x: field(u0, u4, false),
+                y: field(u2, u6, false),
+                vx: field(u1, u5, false),
+                vy: field(u3, u7, false),
+                rho: field(u0, u4, true),
+                mass: field(u2, u6, true),
+                p_rho2: field(u1, u5, true),
+                r_art: field(u3, u7, true),
+            }
+        }
+    }
+}
+
 /// The kernel geometry of particle `i` against each lane's neighbour.
 #[derive(Debug, Clone, Copy)]
 pub struct LaneGeometry {
@@ -177,5 +256,25 @@ mod tests {
         assert_eq!(lanes.r_art[..3], [56.0, 16.0, 72.0]);
         assert!(lanes.x[3..].iter().all(|&x| x == 4.0));
         assert!(lanes.vy[3..].iter().all(|&v| v == 16.0));
+    }
+
+    /// The AVX-512 transpose gives the portable gather's lanes exactly, for
+    /// full and partial chunks (skipped on a CPU without AVX-512F).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx512_gather_equals_the_portable_one() {
+        if !std::arch::is_x86_feature_detected!("avx512f") {
+            eprintln!("no AVX-512F on this CPU; nothing to compare");
+            return;
+        }
+        let packed: Vec<PairInput> = (0..20).map(|k| input(1.0 + k as f64)).collect();
+        for chunk in [&[3u32, 17, 0, 5, 9, 11, 2, 19][..], &[7, 2, 9], &[], &[4]] {
+            let portable = NeighbourLanes::gather(&packed, chunk, 13);
+            // SAFETY: the CPU was checked for AVX-512F above.
+            let fast = unsafe { NeighbourLanes::gather_avx512(&packed, chunk, 13) };
+            let fields =
+                |g: &NeighbourLanes| [g.x, g.y, g.vx, g.vy, g.rho, g.mass, g.p_rho2, g.r_art];
+            assert_eq!(fields(&fast), fields(&portable), "chunk {chunk:?}");
+        }
     }
 }

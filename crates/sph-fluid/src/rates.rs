@@ -13,6 +13,7 @@ use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
 use crate::{DensityFilter, FluidSettings, Particles, Tait, Viscosity};
 use glam::DVec2;
 use multiversion::multiversion;
+use multiversion::target::target_cfg_f;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
 
@@ -267,6 +268,15 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
         let mut acc_y = [0.0; LANES];
         let mut acc_rho = [0.0; LANES];
         for chunk in list.neighbours(i).chunks(LANES) {
+            #[cfg(target_arch = "x86_64")]
+            let b = if target_cfg_f!(target_feature = "avx512f") {
+                // SAFETY: this arm runs only in the clone compiled for, and
+                // chosen on, CPUs with AVX-512F.
+                unsafe { NeighbourLanes::gather_avx512(packed, chunk, i as u32) }
+            } else {
+                NeighbourLanes::gather(packed, chunk, i as u32)
+            };
+            #[cfg(not(target_arch = "x86_64"))]
             let b = NeighbourLanes::gather(packed, chunk, i as u32);
             let g = LaneGeometry::new(&kernel, bbox, a.pos, &b, |l, r2| {
                 visc.denominator(a.rho, b.rho[l], r2)
