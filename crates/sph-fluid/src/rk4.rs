@@ -72,22 +72,19 @@ impl Solver {
             }
             let dt = ts.map_or(0.0, |s| s.dt);
             let w = WEIGHTS[stage];
-            // Advance to the next stage's state, y0 + a dt k, or finish.
-            let a = if stage < 3 {
-                NODES[stage + 1] * dt
-            } else {
-                0.0
-            };
-            self.accumulate_and_advance(&mut b, w, a, stage == 0, stage < 3);
             if stage < 3 {
+                // Advance to the next stage's state, y0 + a dt k.
+                let a = NODES[stage + 1] * dt;
+                self.accumulate_and_advance(&mut b, w, a, stage == 0, true);
                 for k in 0..b.ode.len() {
                     b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
                 }
                 coupling.write_ode(t + NODES[stage + 1] * dt, &b.ode);
+            } else {
+                self.accumulate_and_finish(&mut b, w, dt / 6.0);
             }
         }
         let dt = ts.map_or(0.0, |s| s.dt);
-        self.finish(&b, dt / 6.0);
         for k in 0..b.ode.len() {
             b.ode[k] = b.ode0[k] + dt / 6.0 * b.sum_ode[k];
         }
@@ -201,36 +198,54 @@ impl Solver {
                 .reduce(|| (0.0, false), |x, y| (x.0.max(y.0), x.1 | y.1));
             self.prepared = Some(if nan { f64::INFINITY } else { max2.sqrt() });
         }
-        for k in 0..b.ode_rates.len() {
-            let term = w * b.ode_rates[k];
-            b.sum_ode[k] = if first { term } else { b.sum_ode[k] + term };
-        }
+        b.accumulate_ode(w, first);
     }
 
-    /// `y ← y0 + c · Σ w k`.
-    fn finish(&mut self, b: &Rk4Buffers, c: f64) {
+    /// The last stage: adds `w k` to the running sums and finishes the
+    /// step, `y ← y0 + c · Σ w k`, in one pass over the particles (the
+    /// same operations, in the same order, as a stage update followed by a
+    /// separate final pass).
+    fn accumulate_and_finish(&mut self, b: &mut Rk4Buffers, w: f64, c: f64) {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
-        (&mut p.pos, &mut p.vel, &mut p.rho)
+        let r = &self.rates;
+        let state = (
+            &mut p.pos,
+            &mut p.vel,
+            &mut p.rho,
+            &mut b.sum_pos,
+            &mut b.sum_vel,
+            &mut b.sum_rho,
+        );
+        let start = (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho);
+        state
             .into_par_iter()
-            .zip(
-                (
-                    &b.pos0, &b.vel0, &b.rho0, &b.sum_pos, &b.sum_vel, &b.sum_rho,
-                )
-                    .into_par_iter(),
-            )
+            .zip(start.into_par_iter())
             .with_min_len(1024)
             .for_each(
-                |((pos, vel, rho), (pos0, vel0, rho0, s_pos, s_vel, s_rho))| {
+                |((pos, vel, rho, s_pos, s_vel, s_rho), (pos0, vel0, rho0, dvel, drho))| {
+                    *s_pos += w * *vel;
+                    *s_vel += w * *dvel;
+                    *s_rho += w * *drho;
                     *pos = bbox.wrap(*pos0 + c * *s_pos);
                     *vel = *vel0 + c * *s_vel;
                     *rho = *rho0 + c * *s_rho;
                 },
             );
+        self.prepared = None;
+        b.accumulate_ode(w, false);
     }
 }
 
 impl Rk4Buffers {
+    /// Adds `w` times the coupling's ODE rates to their running sum.
+    fn accumulate_ode(&mut self, w: f64, first: bool) {
+        for k in 0..self.ode_rates.len() {
+            let term = w * self.ode_rates[k];
+            self.sum_ode[k] = if first { term } else { self.sum_ode[k] + term };
+        }
+    }
+
     fn save(&mut self, pos: &[DVec2], vel: &[DVec2], rho: &[f64], coupling: &dyn Coupling) {
         let n = pos.len();
         self.pos0.resize(n, DVec2::ZERO);
@@ -309,8 +324,30 @@ mod tests {
         assert!(moved > 0.0, "the particles must have moved");
         assert_eq!(prepared, moved);
 
-        // The last stage's update prepares nothing.
-        solver.accumulate_and_advance(&mut b, 1.0, 0.0, false, false);
+        // The last stage's update prepares nothing and finishes the step:
+        // y0 + c (Σ + w k), exactly.
+        let (w, c) = (1.0, 2e-3);
+        let expected: Vec<(DVec2, DVec2, f64)> = (0..solver.particles.len())
+            .map(|i| {
+                let s_pos = b.sum_pos[i] + w * solver.particles.vel[i];
+                let s_vel = b.sum_vel[i] + w * solver.rates.dvel[i];
+                let s_rho = b.sum_rho[i] + w * solver.rates.drho[i];
+                (
+                    bbox.wrap(b.pos0[i] + c * s_pos),
+                    b.vel0[i] + c * s_vel,
+                    b.rho0[i] + c * s_rho,
+                )
+            })
+            .collect();
+        solver.accumulate_and_finish(&mut b, w, c);
         assert_eq!(solver.prepared, None);
+        for (i, &(pos, vel, rho)) in expected.iter().enumerate() {
+            let p = &solver.particles;
+            assert_eq!(
+                (p.pos[i], p.vel[i], p.rho[i]),
+                (pos, vel, rho),
+                "particle {i}"
+            );
+        }
     }
 }
