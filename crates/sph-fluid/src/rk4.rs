@@ -2,7 +2,7 @@
 
 use crate::FluidError;
 use crate::hooks::Coupling;
-use crate::rates::{PairInput, pack_particle};
+use crate::rates::{FluidRates, PairInput, pack_particle};
 use crate::solver::Solver;
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
@@ -154,15 +154,7 @@ impl Solver {
             *rho = *rho0 + a * *drho;
             (*pos, *vel, *rho)
         };
-        let state = (
-            &mut p.pos,
-            &mut p.vel,
-            &mut p.rho,
-            &mut b.sum_pos,
-            &mut b.sum_vel,
-            &mut b.sum_rho,
-        );
-        let start = (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho);
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, r);
         let reference = self.neighbours.reference();
         self.prepared = None;
         if !prepare || reference.len() != p.mass.len() {
@@ -209,15 +201,7 @@ impl Solver {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let r = &self.rates;
-        let state = (
-            &mut p.pos,
-            &mut p.vel,
-            &mut p.rho,
-            &mut b.sum_pos,
-            &mut b.sum_vel,
-            &mut b.sum_rho,
-        );
-        let start = (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho);
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, r);
         state
             .into_par_iter()
             .zip(start.into_par_iter())
@@ -235,6 +219,39 @@ impl Solver {
         self.prepared = None;
         b.accumulate_ode(w, false);
     }
+}
+
+/// What a stage update walks, particle by particle: the state and running
+/// sums it writes, and the start-of-step state and stage rates it reads.
+#[allow(clippy::type_complexity)]
+fn stage_arrays<'a>(
+    pos: &'a mut [DVec2],
+    vel: &'a mut [DVec2],
+    rho: &'a mut [f64],
+    b: &'a mut Rk4Buffers,
+    r: &'a FluidRates,
+) -> (
+    (
+        &'a mut [DVec2],
+        &'a mut [DVec2],
+        &'a mut [f64],
+        &'a mut [DVec2],
+        &'a mut [DVec2],
+        &'a mut [f64],
+    ),
+    (&'a [DVec2], &'a [DVec2], &'a [f64], &'a [DVec2], &'a [f64]),
+) {
+    (
+        (
+            pos,
+            vel,
+            rho,
+            &mut b.sum_pos,
+            &mut b.sum_vel,
+            &mut b.sum_rho,
+        ),
+        (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho),
+    )
 }
 
 impl Rk4Buffers {
