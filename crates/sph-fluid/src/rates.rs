@@ -13,6 +13,7 @@ use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
 use crate::{DensityFilter, FluidSettings, Particles, Tait, Viscosity};
 use glam::DVec2;
 use multiversion::multiversion;
+#[cfg(target_arch = "x86_64")]
 use multiversion::target::target_cfg_f;
 use rayon::prelude::*;
 use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
