@@ -49,14 +49,7 @@ impl NeighbourLanes {
                 .chain([&own])
                 .all(|&j| (j as usize) < packed.len())
         );
-        let mut idx = [own; LANES];
-        for (d, &j) in idx.iter_mut().zip(chunk) {
-            *d = j;
-        }
-        // The list only holds valid indices; clamping lets the compiler drop
-        // the eight bounds checks (it changes nothing for a valid index).
-        let last = packed.len() - 1;
-        let p: [&PairInput; LANES] = std::array::from_fn(|l| &packed[(idx[l] as usize).min(last)]);
+        let p = lane_inputs(packed, chunk, own);
         Self {
             x: std::array::from_fn(|l| p[l].pos.x),
             y: std::array::from_fn(|l| p[l].pos.y),
@@ -68,6 +61,21 @@ impl NeighbourLanes {
             r_art: std::array::from_fn(|l| p[l].r_art),
         }
     }
+}
+
+/// The inputs of `chunk`'s neighbours, one a lane, padded with particle
+/// `own`. The index array is padded first, so the gathers have a fixed trip
+/// count.
+#[inline(always)]
+fn lane_inputs<'a>(packed: &'a [PairInput], chunk: &[u32], own: u32) -> [&'a PairInput; LANES] {
+    let mut idx = [own; LANES];
+    for (d, &j) in idx.iter_mut().zip(chunk) {
+        *d = j;
+    }
+    // The list only holds valid indices; clamping lets the compiler drop
+    // the eight bounds checks (it changes nothing for a valid index).
+    let last = packed.len() - 1;
+    std::array::from_fn(|l| &packed[(idx[l] as usize).min(last)])
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -87,16 +95,11 @@ impl NeighbourLanes {
     pub unsafe fn gather_avx512(packed: &[PairInput], chunk: &[u32], own: u32) -> Self {
         use std::arch::x86_64::*;
         debug_assert!(chunk.len() <= LANES);
-        let mut idx = [own; LANES];
-        for (d, &j) in idx.iter_mut().zip(chunk) {
-            *d = j;
-        }
-        let last = packed.len() - 1;
+        let p = lane_inputs(packed, chunk, own);
         let row = |l: usize| {
-            let p: &PairInput = &packed[(idx[l] as usize).min(last)];
             // SAFETY: `PairInput` is `repr(C, align(64))` and eight `f64`s,
-            // so `p` is a valid, aligned 64-byte load; AVX-512F as above.
-            unsafe { _mm512_load_pd(p as *const PairInput as *const f64) }
+            // so `p[l]` is a valid, aligned 64-byte load; AVX-512F as above.
+            unsafe { _mm512_load_pd(p[l] as *const PairInput as *const f64) }
         };
         // SAFETY (for every intrinsic below): the caller guarantees AVX-512F.
         unsafe {

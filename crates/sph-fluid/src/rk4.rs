@@ -75,7 +75,7 @@ impl Solver {
             if stage < 3 {
                 // Advance to the next stage's state, y0 + a dt k.
                 let a = NODES[stage + 1] * dt;
-                self.accumulate_and_advance(&mut b, w, a, stage == 0, true);
+                self.accumulate_and_advance(&mut b, w, a, stage == 0);
                 for k in 0..b.ode.len() {
                     b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
                 }
@@ -119,21 +119,15 @@ impl Solver {
         )
     }
 
-    /// Adds `w k` to the running sums and sets the state to `y0 + a k`,
-    /// where `k` is the current stage's (velocity, acceleration, density rate).
+    /// Stages 1–3: adds `w k` to the running sums and sets the state to
+    /// `y0 + a k`, where `k` is the current stage's (velocity, acceleration,
+    /// density rate).
     ///
-    /// Before stages 1–3 (`prepare`) the same pass also evaluates the
-    /// equation of state and packs the pair loop's inputs for the new state,
-    /// and measures the largest displacement since the neighbour build, so
-    /// the next evaluation reads the particles once instead of three times.
-    fn accumulate_and_advance(
-        &mut self,
-        b: &mut Rk4Buffers,
-        w: f64,
-        a: f64,
-        first: bool,
-        prepare: bool,
-    ) {
+    /// The same pass also evaluates the equation of state and packs the pair
+    /// loop's inputs for the new state, and measures the largest displacement
+    /// since the neighbour build (when there has been one), so the next
+    /// evaluation reads the particles once instead of three times.
+    fn accumulate_and_advance(&mut self, b: &mut Rk4Buffers, w: f64, a: f64, first: bool) {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let r = &self.rates;
@@ -157,7 +151,7 @@ impl Solver {
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, r);
         let reference = self.neighbours.reference();
         self.prepared = None;
-        if !prepare || reference.len() != p.mass.len() {
+        if reference.len() != p.mass.len() {
             state
                 .into_par_iter()
                 .zip(start.into_par_iter())
@@ -328,7 +322,7 @@ mod tests {
         );
         let mut ode_rates = Vec::new();
         solver.evaluate(0.0, 0, &mut (), &mut ode_rates).unwrap();
-        solver.accumulate_and_advance(&mut b, 1.0, 1e-3, true, true);
+        solver.accumulate_and_advance(&mut b, 1.0, 1e-3, true);
         let prepared = solver
             .prepared
             .expect("the update prepares the next evaluation");
