@@ -66,12 +66,16 @@ impl NeighbourLanes {
 /// The inputs of `chunk`'s neighbours, one a lane, padded with particle
 /// `own`. The index array is padded first, so the gathers have a fixed trip
 /// count.
+///
+/// A full chunk is copied as one array and a short one lane by lane: copying
+/// a slice of unknown length into the padded array compiled to a call of
+/// `memcpy` (with a `vzeroupper`) for every chunk.
 #[inline(always)]
 fn lane_inputs<'a>(packed: &'a [PairInput], chunk: &[u32], own: u32) -> [&'a PairInput; LANES] {
-    let mut idx = [own; LANES];
-    for (d, &j) in idx.iter_mut().zip(chunk) {
-        *d = j;
-    }
+    let idx: [u32; LANES] = match <&[u32; LANES]>::try_from(chunk) {
+        Ok(full) => *full,
+        Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
+    };
     // The list only holds valid indices; clamping lets the compiler drop
     // the eight bounds checks (it changes nothing for a valid index).
     let last = packed.len() - 1;
@@ -189,8 +193,13 @@ impl LaneGeometry {
     /// is bound by its divisions). At `r = 0`, a self-pair, the gradient and
     /// `1/d` are 0; every pair term that uses `1/d` there also has a factor
     /// `r_ij · ∇W = 0`, so this changes none of them.
+    ///
+    /// `PERIODIC` must be whether `bbox` is periodic along either axis. As a
+    /// constant it keeps the minimum-image code out of the loops of boxes
+    /// without periodicity; tested at run time, it made LLVM compute the
+    /// separations lane by lane in scalar code for every box.
     #[inline(always)]
-    pub fn new<K: Kernel>(
+    pub fn new<K: Kernel, const PERIODIC: bool>(
         kernel: &K,
         bbox: &GridBox,
         pos: glam::DVec2,
@@ -210,7 +219,8 @@ impl LaneGeometry {
             g.rx[l] = pos.x - b.x[l];
             g.ry[l] = pos.y - b.y[l];
         }
-        if bbox.periodic_x || bbox.periodic_y {
+        debug_assert_eq!(PERIODIC, bbox.periodic_x || bbox.periodic_y);
+        if PERIODIC {
             for l in 0..LANES {
                 let d = bbox.min_image_wrapped(glam::DVec2::new(g.rx[l], g.ry[l]));
                 g.rx[l] = d.x;

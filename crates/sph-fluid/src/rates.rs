@@ -209,16 +209,33 @@ fn with_exponent<K: Kernel, V: ViscousTerm>(
     rates: &mut FluidRates,
 ) {
     if c.n == 4 {
-        pair_loop::<K, V, 4>(kernel, visc, c, inputs, rates)
+        with_periodicity::<K, V, 4>(kernel, visc, c, inputs, rates)
     } else {
-        pair_loop::<K, V, 0>(kernel, visc, c, inputs, rates)
+        with_periodicity::<K, V, 0>(kernel, visc, c, inputs, rates)
+    }
+}
+
+/// A loop of its own for a box periodic along either axis, so that the
+/// minimum-image code stays out of the others (see [`LaneGeometry::new`]).
+fn with_periodicity<K: Kernel, V: ViscousTerm, const N: u32>(
+    kernel: K,
+    visc: V,
+    c: PairConstants,
+    inputs: PairInputs<'_>,
+    rates: &mut FluidRates,
+) {
+    if inputs.bbox.periodic_x || inputs.bbox.periodic_y {
+        pair_loop::<K, V, N, true>(kernel, visc, c, inputs, rates)
+    } else {
+        pair_loop::<K, V, N, false>(kernel, visc, c, inputs, rates)
     }
 }
 
 /// The pair loop; `N` is the artificial-pressure exponent when it is known
-/// at compile time, 0 for "read it from `c.n`". Particles go to the threads
-/// in blocks; each block is one call of [`rates_of_block`].
-fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
+/// at compile time, 0 for "read it from `c.n`", and `PERIODIC` whether the
+/// box is periodic along either axis. Particles go to the threads in blocks;
+/// each block is one call of [`rates_of_block`].
+fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
     kernel: K,
     visc: V,
     c: PairConstants,
@@ -233,7 +250,7 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
         .zip(rates.drho.par_chunks_mut(BLOCK))
         .enumerate()
         .for_each(|(k, (dvel, drho))| {
-            rates_of_block::<K, V, N>(kernel, visc, &c, inputs, k * BLOCK, dvel, drho)
+            rates_of_block::<K, V, N, PERIODIC>(kernel, visc, &c, inputs, k * BLOCK, dvel, drho)
         });
 }
 
@@ -252,7 +269,7 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32>(
 /// (returning lane arrays, taking a closure, or taking the accumulators) it
 /// still vectorised but ran 20–25% slower (docs/performance.md, step 5).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
+fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
     kernel: K,
     visc: V,
     c: &PairConstants,
@@ -279,7 +296,7 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
             };
             #[cfg(not(target_arch = "x86_64"))]
             let b = NeighbourLanes::gather(packed, chunk, i as u32);
-            let g = LaneGeometry::new(&kernel, bbox, a.pos, &b, |l, r2| {
+            let g = LaneGeometry::new::<K, PERIODIC>(&kernel, bbox, a.pos, &b, |l, r2| {
                 visc.denominator(a.rho, b.rho[l], r2)
             });
             let mut artificial = [0.0; LANES];
