@@ -194,7 +194,7 @@ impl LaneGeometry {
     /// `1/d` are 0; every pair term that uses `1/d` there also has a factor
     /// `r_ij · ∇W = 0`, so this changes none of them.
     ///
-    /// `PERIODIC` must be whether `bbox` is periodic along either axis. As a
+    /// `PERIODIC` must be [`GridBox::is_periodic`] of `bbox`. As a
     /// constant it keeps the minimum-image code out of the loops of boxes
     /// without periodicity; tested at run time, it made LLVM compute the
     /// separations lane by lane in scalar code for every box.
@@ -219,7 +219,7 @@ impl LaneGeometry {
             g.rx[l] = pos.x - b.x[l];
             g.ry[l] = pos.y - b.y[l];
         }
-        debug_assert_eq!(PERIODIC, bbox.periodic_x || bbox.periodic_y);
+        debug_assert_eq!(PERIODIC, bbox.is_periodic());
         if PERIODIC {
             for l in 0..LANES {
                 let d = bbox.min_image_wrapped(glam::DVec2::new(g.rx[l], g.ry[l]));

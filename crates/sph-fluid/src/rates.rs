@@ -224,7 +224,7 @@ fn with_periodicity<K: Kernel, V: ViscousTerm, const N: u32>(
     inputs: PairInputs<'_>,
     rates: &mut FluidRates,
 ) {
-    if inputs.bbox.periodic_x || inputs.bbox.periodic_y {
+    if inputs.bbox.is_periodic() {
         pair_loop::<K, V, N, true>(kernel, visc, c, inputs, rates)
     } else {
         pair_loop::<K, V, N, false>(kernel, visc, c, inputs, rates)
@@ -233,7 +233,7 @@ fn with_periodicity<K: Kernel, V: ViscousTerm, const N: u32>(
 
 /// The pair loop; `N` is the artificial-pressure exponent when it is known
 /// at compile time, 0 for "read it from `c.n`", and `PERIODIC` whether the
-/// box is periodic along either axis. Particles go to the threads in blocks;
+/// box is periodic ([`GridBox::is_periodic`]). Particles go to the threads in blocks;
 /// each block is one call of [`rates_of_block`].
 fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
     kernel: K,

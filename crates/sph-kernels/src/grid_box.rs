@@ -43,6 +43,12 @@ impl GridBox {
         }
     }
 
+    /// True when the box is periodic along either axis, so that separations
+    /// need the minimum image.
+    pub fn is_periodic(&self) -> bool {
+        self.periodic_x || self.periodic_y
+    }
+
     /// The box's side lengths.
     pub fn size(&self) -> DVec2 {
         self.max - self.min
