@@ -34,7 +34,7 @@ fn run(args: &[String]) -> Result<(), String> {
         .map_err(|_| format!("A_OVER_DX = {res:?} is not a whole number"))?;
     let law = match law.as_str() {
         "unmodified" => ForceLaw::Unmodified,
-        "modified" => ForceLaw::Modified { phi: 1.10 },
+        "modified" => ForceLaw::modified(1.10),
         other => return Err(format!("unknown force law `{other}`")),
     };
     let reference: Vec<(f64, f64)> = martin_moyce()

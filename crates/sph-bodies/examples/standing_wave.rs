@@ -101,7 +101,7 @@ fn main() -> Result<(), String> {
     s.artificial_pressure.eps_positive = get("eps_pos", s.artificial_pressure.eps_positive)?;
     s.artificial_pressure.eps_negative = get("eps_neg", s.artificial_pressure.eps_negative)?;
     let law = match kv.get("law").map(String::as_str) {
-        Some("mod") => ForceLaw::Modified { phi: 1.1 },
+        Some("mod") => ForceLaw::modified(1.1),
         Some("pressure") => ForceLaw::Pressure,
         _ => ForceLaw::Unmodified,
     };

@@ -2,7 +2,11 @@
 //! every stage, and the rigid-body ODEs of Eq. 11–12 in the same RK4 stages.
 
 use crate::boundary::{BoundaryParticles, rotate};
-use crate::force_law::{BoundaryForce, Modified, SolidFluidPair, Unmodified, pressure_wall_layers};
+use crate::force_law::{
+    BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, SolidFluidPair, Unmodified,
+    pressure_wall_layers,
+};
+use crate::inertia::{InertialShare, add_consistent_inertia};
 use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
@@ -150,18 +154,21 @@ const CHUNK: usize = 32;
 /// gives its fluid neighbours, in particle order. The buffers are kept from
 /// stage to stage, so a step allocates nothing once they have grown.
 #[derive(Debug, Clone, Default)]
-struct SolidChunk {
+pub(crate) struct SolidChunk {
     /// Index of the body in [`Bodies::bodies`].
-    body: usize,
+    pub(crate) body: usize,
     /// The chunk's solid particles.
-    range: std::ops::Range<usize>,
+    pub(crate) range: std::ops::Range<usize>,
     /// Force on each of them, `range.len()` entries.
-    forces: Vec<DVec2>,
+    pub(crate) forces: Vec<DVec2>,
     /// `(fluid index, acceleration, density rate)` triples.
-    on_fluid: Vec<(u32, DVec2, f64)>,
+    pub(crate) on_fluid: Vec<(u32, DVec2, f64)>,
     /// One wall particle's fluid neighbours `(i, r_bi, |r_bi|, dW/dr)`,
     /// kept between the two passes of the `Pressure` law.
-    scratch: Vec<(u32, DVec2, f64, f64)>,
+    pub(crate) scratch: Vec<(u32, DVec2, f64, f64)>,
+    /// Eq. 17's inertial terms left until `a_i` is known
+    /// ([`crate::force_law::Eq17Acceleration::Consistent`]).
+    pub(crate) inertia: Vec<InertialShare>,
 }
 
 /// The pressure a `Pressure` wall particle at `x_b` extrapolates from its
@@ -196,6 +203,19 @@ fn grad_w_ib(r_bi: DVec2, r: f64, dw: f64) -> DVec2 {
     } else {
         DVec2::ZERO
     }
+}
+
+/// The error of a consistent Eq. 17 that has no solution at fluid particle
+/// `i` (`s_i ≥ 1`, see [`crate::force_law::consistent_acceleration`]).
+fn singular_inertia(i: usize, s_i: f64, stage: &Stage<'_>) -> HookError {
+    let p = stage.particles.pos[i];
+    format!(
+        "Eq. 17 with the consistent acceleration has no solution at fluid particle {i} \
+         at ({:.6}, {:.6}) m: its weight s_i = Σ m_b W_bi/ρ_i = {s_i:.3} is not below 1 \
+         (the particle is inside a solid's lattice)",
+        p.x, p.y
+    )
+    .into()
 }
 
 /// Every body's particle ranges cut into [`SolidChunk`]s.
@@ -233,6 +253,9 @@ pub struct Bodies {
     chunks: Vec<SolidChunk>,
     /// Each body's force and torque at the current stage (a kept buffer).
     loads: Vec<(DVec2, f64)>,
+    /// `s_i` of the consistent Eq. 17 per fluid particle (a kept buffer,
+    /// zero between evaluations).
+    inertia_weights: Vec<f64>,
 }
 
 impl Bodies {
@@ -366,6 +389,7 @@ impl Bodies {
             last_accel: Vec::new(),
             chunks,
             loads: Vec::new(),
+            inertia_weights: Vec::new(),
         };
         this.place_prescribed(0.0);
         this.place_particles();
@@ -495,20 +519,28 @@ impl Bodies {
                     stage,
                     a_fluid,
                 ),
-                ForceLaw::Modified { phi } => self.interact_chunk(
-                    kernel,
-                    visc,
-                    Modified {
+                ForceLaw::Modified { phi, acceleration } => {
+                    let law = Modified {
                         alpha,
                         phi,
                         beta,
                         dx,
                         body_force: g,
-                    },
-                    chunk,
-                    stage,
-                    a_fluid,
-                ),
+                    };
+                    match acceleration {
+                        Eq17Acceleration::Lagged => {
+                            self.interact_chunk(kernel, visc, law, chunk, stage, a_fluid)
+                        }
+                        Eq17Acceleration::Consistent => self.interact_chunk(
+                            kernel,
+                            visc,
+                            ModifiedConsistent(law),
+                            chunk,
+                            stage,
+                            a_fluid,
+                        ),
+                    }
+                }
                 ForceLaw::Pressure => self.pressure_chunk(kernel, visc, chunk, stage),
             }
         });
@@ -535,6 +567,7 @@ impl Bodies {
         let body_force = self.gravity - self.bodies[chunk.body].wall_acceleration(stage.time);
         chunk.forces.clear();
         chunk.on_fluid.clear();
+        chunk.inertia.clear();
         for b in chunk.range.clone() {
             let (x_b, u_b) = (sp.pos[b], sp.vel[b]);
             let near = &mut chunk.scratch;
@@ -664,6 +697,7 @@ impl Bodies {
         let sp = &self.particles;
         chunk.forces.clear();
         chunk.on_fluid.clear();
+        chunk.inertia.clear();
         for b in chunk.range.clone() {
             let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
             let mut force = DVec2::ZERO;
@@ -698,6 +732,13 @@ impl Bodies {
                     chunk
                         .on_fluid
                         .push((i as u32, -(m_b / m_i) * f_bi + viscous, 0.0));
+                    if L::DEFERS_INERTIA {
+                        chunk.inertia.push(InertialShare {
+                            b: (b - chunk.range.start) as u32,
+                            i: i as u32,
+                            q: m_b * w / rho_i,
+                        });
+                    }
                 });
             chunk.forces.push(force);
         }
@@ -773,6 +814,21 @@ impl Coupling for Bodies {
                 rates.dvel[i as usize] += a;
                 rates.drho[i as usize] += d;
             }
+        }
+        if chunks.iter().any(|c| !c.inertia.is_empty()) {
+            let solved = add_consistent_inertia(
+                &mut chunks,
+                &stage.particles.mass,
+                self.gravity,
+                &mut rates.dvel,
+                &mut self.inertia_weights,
+            );
+            if let Err((i, s_i)) = solved {
+                (self.chunks, self.loads, self.last_accel) = (chunks, loads, a_fluid);
+                return Err(singular_inertia(i, s_i, stage));
+            }
+        }
+        for c in &chunks {
             let cog = self.bodies[c.body].state.cog;
             let (force, torque) = &mut loads[c.body];
             for (b, &f) in c.range.clone().zip(&c.forces) {

@@ -19,6 +19,10 @@ pub enum ForceLaw {
     Modified {
         /// `φ ≥ 1` (1.10 in all the paper's cases).
         phi: f64,
+        /// Which fluid acceleration `a_i` Eq. 17's term uses (the previous
+        /// evaluation's when left out).
+        #[serde(default)]
+        acceleration: Eq17Acceleration,
     },
     /// Not the paper's: dummy particles that carry a pressure extrapolated
     /// from the fluid (Adami et al. 2012, [`crate::wall_pressure`]) and take
@@ -39,7 +43,34 @@ pub fn pressure_wall_layers(h_over_dx: f64) -> usize {
 
 impl Default for ForceLaw {
     fn default() -> Self {
-        ForceLaw::Modified { phi: 1.10 }
+        ForceLaw::modified(1.10)
+    }
+}
+
+/// Which fluid acceleration `a_i` the term `(b − a_i) W_bi m_i/ρ_i` of
+/// Eq. 17 uses. The paper does not say; `a_i` includes the term itself.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Eq17Acceleration {
+    /// The fluid particle's total acceleration at the previous evaluation
+    /// (the previous RK4 stage). Cheap, but a lag of one evaluation: the
+    /// results change with the time step where `a_i` changes fast, as at
+    /// a slam (docs/bodies.md).
+    #[default]
+    Lagged,
+    /// The current evaluation's total acceleration, the term included:
+    /// the term is linear in `a_i`, so each fluid particle's is solved for
+    /// exactly ([`consistent_acceleration`]), with no lag and no iteration.
+    Consistent,
+}
+
+impl ForceLaw {
+    /// The paper's modified law with `φ` and the lagged `a_i`.
+    pub fn modified(phi: f64) -> Self {
+        ForceLaw::Modified {
+            phi,
+            acceleration: Eq17Acceleration::Lagged,
+        }
     }
 }
 
@@ -47,7 +78,7 @@ impl ForceLaw {
     /// Checks `φ ≥ 1`.
     pub fn validate(&self) -> Result<(), String> {
         match *self {
-            ForceLaw::Modified { phi } if !(phi.is_finite() && phi >= 1.0) => {
+            ForceLaw::Modified { phi, .. } if !(phi.is_finite() && phi >= 1.0) => {
                 Err(format!("phi must be finite and at least 1, got {phi}"))
             }
             _ => Ok(()),
@@ -101,10 +132,27 @@ pub fn inertial_term_eq17(body_force: DVec2, pair: &SolidFluidPair) -> DVec2 {
     (body_force - pair.a_i) * (pair.w * pair.m_i / pair.rho_i)
 }
 
+/// Eq. 17 solved for the fluid particle's own acceleration: with
+/// `a_i = A_i − s_i (b − a_i)`, where `A_i` is everything else on the
+/// particle and `s_i = Σ_b m_b W_bi/ρ_i` sums the term's weights over the
+/// solid particles near it, `a_i = (A_i − s_i b)/(1 − s_i)`.
+///
+/// `None` when `s_i ≥ 1`, where the equation has no meaningful solution (a
+/// fluid particle inside a solid's lattice; `s_i` is about 0.2 at a wall).
+#[inline]
+pub fn consistent_acceleration(a_rest: DVec2, s: f64, body_force: DVec2) -> Option<DVec2> {
+    (s < 1.0).then(|| (a_rest - s * body_force) / (1.0 - s))
+}
+
 /// A fluid–solid force law: `f_bi`, the acceleration of solid particle `b`
 /// due to fluid particle `i`, per unit mass of `b`. The fluid particle feels
 /// `−(m_b/m_i) f_bi`. Chosen per wall and per body through [`ForceLaw`].
 pub trait BoundaryForce: Copy + Send + Sync {
+    /// Whether Eq. 17's inertial term is left out of
+    /// [`BoundaryForce::solid_acceleration`], to be added once the fluid's
+    /// accelerations are known ([`Eq17Acceleration::Consistent`]).
+    const DEFERS_INERTIA: bool = false;
+
     /// `f_bi` for one pair.
     fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2;
 }
@@ -142,11 +190,33 @@ pub struct Modified {
     pub body_force: DVec2,
 }
 
+impl Modified {
+    /// Eq. 14 with `α_x = φ α_y` (Eq. 18): Eq. 17 without its inertial term.
+    #[inline]
+    pub fn repulsion(&self, pair: &SolidFluidPair) -> DVec2 {
+        let alpha = DVec2::new(self.phi * self.alpha, self.alpha);
+        repulsion_eq14(alpha, self.beta, self.dx, pair)
+    }
+}
+
 impl BoundaryForce for Modified {
     #[inline]
     fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
-        let alpha = DVec2::new(self.phi * self.alpha, self.alpha);
-        repulsion_eq14(alpha, self.beta, self.dx, pair) + inertial_term_eq17(self.body_force, pair)
+        self.repulsion(pair) + inertial_term_eq17(self.body_force, pair)
+    }
+}
+
+/// [`Modified`] with [`Eq17Acceleration::Consistent`]: the repulsion here,
+/// the inertial term added by the caller once `a_i` is solved for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModifiedConsistent(pub Modified);
+
+impl BoundaryForce for ModifiedConsistent {
+    const DEFERS_INERTIA: bool = true;
+
+    #[inline]
+    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
+        self.0.repulsion(pair)
     }
 }
 
@@ -232,6 +302,6 @@ mod tests {
         let extra = g * (100.0 * 0.1 / 1000.0);
         assert!((md.x - 1.1 * un.x).abs() < 1e-12 * un.x.abs());
         assert!((md.y - (un.y + extra.y)).abs() < 1e-12 * un.y.abs());
-        assert!(ForceLaw::Modified { phi: 0.9 }.validate().is_err());
+        assert!(ForceLaw::modified(0.9).validate().is_err());
     }
 }

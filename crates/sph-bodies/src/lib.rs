@@ -8,6 +8,7 @@
 //! | Monaghan–Kajtar repulsion, Eq. 14 | [`force_law::repulsion_eq14`] |
 //! | 1D Wendland quintic, Eq. 15 | [`sph_fluid::kernels::WendlandQuintic1D`] |
 //! | modified force, Eq. 17–18 | [`force_law::Modified`], [`force_law::inertial_term_eq17`] |
+//! | Eq. 17 with the current `a_i`, solved for exactly | [`force_law::consistent_acceleration`] (`inertia.rs`) |
 //! | walls with the fluid's pressure (Adami et al. 2012, not the paper's) | [`wall_pressure`] |
 //! | the force-law trait | [`force_law::BoundaryForce`] ([`force_law::Unmodified`], [`force_law::Modified`]) |
 //! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
@@ -25,6 +26,7 @@ mod error;
 pub mod force_law;
 pub mod gauge;
 mod geometry;
+mod inertia;
 pub mod scenes;
 mod settings;
 pub mod wall_pressure;

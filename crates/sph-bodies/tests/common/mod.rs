@@ -3,15 +3,24 @@
 
 use sph_bodies::fluid::kernels::{DVec2, GridBox};
 use sph_bodies::fluid::{FluidSettings, Particles, Solver};
+use sph_bodies::force_law::Eq17Acceleration;
 use sph_bodies::{Bodies, BodySpec, BoundarySettings, ForceLaw};
 
 pub const G: f64 = 9.81;
 
-/// Both force laws, as the paper compares them.
-pub fn laws() -> [(&'static str, ForceLaw); 2] {
+/// Both force laws, as the paper compares them, and the modified one with
+/// the current evaluation's `a_i` in Eq. 17.
+pub fn laws() -> [(&'static str, ForceLaw); 3] {
     [
         ("unmodified", ForceLaw::Unmodified),
-        ("modified", ForceLaw::Modified { phi: 1.10 }),
+        ("modified", ForceLaw::modified(1.10)),
+        (
+            "modified-consistent",
+            ForceLaw::Modified {
+                phi: 1.10,
+                acceleration: Eq17Acceleration::Consistent,
+            },
+        ),
     ]
 }
 

@@ -290,7 +290,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             Tier::Full => f.dx.1,
         };
         for (law, force_law) in [
-            ("modified", ForceLaw::Modified { phi: 1.1 }),
+            ("modified", ForceLaw::modified(1.1)),
             ("unmodified", ForceLaw::Unmodified),
         ] {
             let case = tank(f, runner.case(f.case, dx, &[])?, force_law)?;

@@ -421,7 +421,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         let mut figures = Vec::new();
         let mut series = Vec::new();
         for (law, force_law) in [
-            ("modified", ForceLaw::Modified { phi: 1.1 }),
+            ("modified", ForceLaw::modified(1.1)),
             ("unmodified", ForceLaw::Unmodified),
         ] {
             let mut case = base.clone();
