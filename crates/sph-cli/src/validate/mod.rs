@@ -13,6 +13,7 @@ pub mod floating;
 pub mod in_waves;
 pub mod plot;
 pub mod report;
+pub mod time_step;
 pub mod waves;
 pub mod wedge;
 
@@ -41,6 +42,9 @@ pub enum Suite {
     Cavity,
     /// The wedge entry against momentum theory and Wagner, Section 4.2.
     Wedge,
+    /// The wedge entry at several time steps: the lag of Eq. 17's `a_i`
+    /// and the per-step Shepard filter.
+    TimeStep,
     /// The floating bodies' still-water draught and natural periods,
     /// Sections 4.3–4.4.
     Floating,
@@ -238,6 +242,7 @@ pub fn validate(
         sections.push(match suite {
             Suite::Cavity => cavity::suite(&runner, tier)?,
             Suite::Wedge => wedge::suite(&runner, tier)?,
+            Suite::TimeStep => time_step::suite(&runner, tier)?,
             Suite::Floating => floating::suite(&runner, tier)?,
             Suite::Waves => waves::suite(&runner, tier)?,
             Suite::InWaves => in_waves::suite(&runner, tier)?,

@@ -9,12 +9,12 @@ use anyhow::Result;
 use sph_waves::bodies::wedge_entry::{EntryState, EntryTheory, Wetting, wagner_peak_pressure};
 
 const MASS: f64 = 60.0;
-const V0: f64 = 1.83;
+pub(super) const V0: f64 = 1.83;
 const G: f64 = 9.81;
 /// P1's distance from the centreline, m.
 const P1_OFFSET: f64 = 0.05;
 
-fn theory(wetting: Wetting) -> EntryTheory {
+pub(super) fn theory(wetting: Wetting) -> EntryTheory {
     EntryTheory {
         deadrise: 10f64.to_radians(),
         width: 0.6,
@@ -27,16 +27,16 @@ fn theory(wetting: Wetting) -> EntryTheory {
 
 /// One SPH run's time series: t, penetration, velocity and acceleration
 /// (down positive), P1.
-struct Record {
-    label: &'static str,
-    t: Vec<f64>,
-    depth: Vec<f64>,
-    velocity: Vec<f64>,
+pub(super) struct Record {
+    pub(super) label: &'static str,
+    pub(super) t: Vec<f64>,
+    pub(super) depth: Vec<f64>,
+    pub(super) velocity: Vec<f64>,
     accel: Vec<f64>,
     p1: Vec<f64>,
 }
 
-fn record(label: &'static str, dir: &std::path::Path) -> Result<Record> {
+pub(super) fn record(label: &'static str, dir: &std::path::Path) -> Result<Record> {
     let (h, rows) = read_csv(&dir.join("probes.csv"))?;
     let t = column(&h, &rows, "t")?;
     let y = column(&h, &rows, "wedge.y")?;
@@ -54,7 +54,7 @@ fn record(label: &'static str, dir: &std::path::Path) -> Result<Record> {
 }
 
 /// Linear interpolation of a series at `t`.
-fn at(t: &[f64], y: &[f64], x: f64) -> f64 {
+pub(super) fn at(t: &[f64], y: &[f64], x: f64) -> f64 {
     let k = t.partition_point(|&s| s < x).clamp(1, t.len() - 1);
     y[k - 1] + (y[k] - y[k - 1]) * (x - t[k - 1]) / (t[k] - t[k - 1])
 }
