@@ -201,3 +201,28 @@ fn set_with_a_path_that_does_not_exist_is_an_error() {
 fn sph_waves_law() -> sph_cli::waves::bodies::ForceLaw {
     sph_cli::waves::bodies::ForceLaw::Unmodified
 }
+
+/// Eq. 17's `a_i` is a field of the modified law; left out, it is the
+/// previous evaluation's, and a misspelt choice names the field's line.
+#[test]
+fn the_modified_laws_acceleration_is_a_case_field() {
+    use sph_cli::waves::bodies::ForceLaw;
+    use sph_cli::waves::bodies::force_law::Eq17Acceleration;
+    let with = |law: &str| {
+        GOOD.replace(
+            "motion: Fixed, surface: SolidOutside)",
+            &format!("motion: Fixed, force_law: {law}, surface: SolidOutside)"),
+        )
+    };
+    let law_of = |text: &str| parse_case(text, Path::new("good.ron")).unwrap().bodies[0].force_law;
+    assert_eq!(law_of(&with("Modified(phi: 1.2)")), ForceLaw::modified(1.2));
+    assert_eq!(
+        law_of(&with("Modified(phi: 1.2, acceleration: Consistent)")),
+        ForceLaw::Modified {
+            phi: 1.2,
+            acceleration: Eq17Acceleration::Consistent
+        }
+    );
+    let e = error_of(&with("Modified(phi: 1.2, acceleration: Current)"));
+    assert!(e.contains("bad.ron:7:") && e.contains("Current"), "{e}");
+}
