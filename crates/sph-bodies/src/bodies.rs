@@ -804,8 +804,9 @@ impl Coupling for Bodies {
                 self.with_viscosity(WendlandC2::new(h), stage, &a_fluid, &mut chunks)
             }
         }
-        // Scatter to the fluid and reduce per body, both in a fixed order
-        // (chunks are in particle order), so the threads do not change the sums.
+        // Scatter to the fluid, add the consistent Eq. 17 terms where a law
+        // defers them, and reduce per body, all in a fixed order (chunks are
+        // in particle order), so the threads do not change the sums.
         let mut loads = std::mem::take(&mut self.loads);
         loads.clear();
         loads.resize(self.bodies.len(), (DVec2::ZERO, 0.0));
