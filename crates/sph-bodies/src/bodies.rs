@@ -6,7 +6,7 @@ use crate::force_law::{
     BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, SolidFluidPair, Unmodified,
     pressure_wall_layers,
 };
-use crate::inertia::{InertialShare, add_consistent_inertia};
+use crate::inertia::{InertialShare, add_consistent_inertia, singular_inertia};
 use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
@@ -203,19 +203,6 @@ fn grad_w_ib(r_bi: DVec2, r: f64, dw: f64) -> DVec2 {
     } else {
         DVec2::ZERO
     }
-}
-
-/// The error of a consistent Eq. 17 that has no solution at fluid particle
-/// `i` (`s_i ≥ 1`, see [`crate::force_law::consistent_acceleration`]).
-fn singular_inertia(i: usize, s_i: f64, stage: &Stage<'_>) -> HookError {
-    let p = stage.particles.pos[i];
-    format!(
-        "Eq. 17 with the consistent acceleration has no solution at fluid particle {i} \
-         at ({:.6}, {:.6}) m: its weight s_i = Σ m_b W_bi/ρ_i = {s_i:.3} is not below 1 \
-         (the particle is inside a solid's lattice)",
-        p.x, p.y
-    )
-    .into()
 }
 
 /// Every body's particle ranges cut into [`SolidChunk`]s.

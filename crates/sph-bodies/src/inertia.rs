@@ -4,6 +4,7 @@
 use crate::bodies::SolidChunk;
 use crate::force_law::consistent_acceleration;
 use glam::DVec2;
+use sph_fluid::{HookError, Stage};
 
 /// One solid–fluid pair's share of Eq. 17's inertial term, left until the
 /// fluid particle's acceleration is known.
@@ -63,6 +64,19 @@ pub(crate) fn add_consistent_inertia(
         }
     }
     Ok(())
+}
+
+/// The error of a consistent Eq. 17 that has no solution at fluid particle
+/// `i` (`s_i ≥ 1`, see [`consistent_acceleration`]).
+pub(crate) fn singular_inertia(i: usize, s_i: f64, stage: &Stage<'_>) -> HookError {
+    let p = stage.particles.pos[i];
+    format!(
+        "Eq. 17 with the consistent acceleration has no solution at fluid particle {i} \
+         at ({:.6}, {:.6}) m: its weight s_i = Σ m_b W_bi/ρ_i = {s_i:.3} is not below 1 \
+         (the particle is inside a solid's lattice)",
+        p.x, p.y
+    )
+    .into()
 }
 
 #[cfg(test)]

@@ -17,6 +17,8 @@ use sph_waves::bodies::wedge_entry::Wetting;
 /// A force-law set-up of the wedge and its basin.
 struct Variant {
     label: &'static str,
+    /// The label in run-folder names.
+    slug: &'static str,
     /// The `force_law` of both bodies, as `--set` JSON.
     law: &'static str,
 }
@@ -24,14 +26,17 @@ struct Variant {
 const VARIANTS: [Variant; 3] = [
     Variant {
         label: "unmodified",
+        slug: "unmodified",
         law: r#""Unmodified""#,
     },
     Variant {
         label: "modified, lagged a_i",
+        slug: "modified-lagged-a_i",
         law: r#"{"Modified":{"phi":1.1,"acceleration":"Lagged"}}"#,
     },
     Variant {
         label: "modified, consistent a_i",
+        slug: "modified-consistent-a_i",
         law: r#"{"Modified":{"phi":1.1,"acceleration":"Consistent"}}"#,
     },
 ];
@@ -90,10 +95,9 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                     sets.push(r#"fluid.density_filter="None""#);
                 }
                 let case = runner.case("wedge", dx, &sets)?;
-                let slug = v.label.replace([',', ' '], "-").replace("--", "-");
                 let filter = if filtered { "shepard" } else { "nofilter" };
-                let (dir, summary) =
-                    runner.run(&format!("dt-{slug}-{filter}-cfl{cfl}-{dx}"), &case)?;
+                let label = format!("dt-{}-{filter}-cfl{cfl}-{dx}", v.slug);
+                let (dir, summary) = runner.run(&label, &case)?;
                 let r: Record = record("run", &dir)?;
                 sweep.velocity.push(at(&r.t, &r.velocity, t_v));
                 sweep.depth.push(at(&r.t, &r.depth, t_z));
@@ -192,7 +196,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     line_plot(
         &runner.out.join("time_step_velocity.svg"),
         &Axes {
-            title: "Wedge entry, modified law: velocity at three time steps",
+            title: "Wedge entry, modified law: velocity at each time step",
             x: "t (ms)",
             y: "V (m/s, down)",
         },
