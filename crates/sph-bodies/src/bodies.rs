@@ -12,9 +12,7 @@ use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Sh
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_fluid::continuity::continuity_pair;
-use sph_fluid::kernels::{
-    CubicSpline, Kernel, KernelKind, Permutation, WendlandC2, WendlandQuintic1D, parallel_copy,
-};
+use sph_fluid::kernels::{CubicSpline, Kernel, KernelKind, WendlandC2, WendlandQuintic1D};
 use sph_fluid::momentum::pressure_pair;
 use sph_fluid::shepard::ShepardSum;
 use sph_fluid::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
@@ -233,9 +231,6 @@ pub struct Bodies {
     alphas: Vec<f64>,
     particles: BoundaryParticles,
     gravity: DVec2,
-    /// The fluid's total accelerations at the last evaluation: the paper's
-    /// `a_i` in Eq. 17 (see `docs/bodies.md`).
-    last_accel: Vec<DVec2>,
     /// The solid particles in chunks, with their per-stage buffers.
     chunks: Vec<SolidChunk>,
     /// Each body's force and torque at the current stage (a kept buffer).
@@ -373,7 +368,6 @@ impl Bodies {
             alphas,
             particles,
             gravity: fluid.gravity,
-            last_accel: Vec::new(),
             chunks,
             loads: Vec::new(),
             inertia_weights: Vec::new(),
@@ -403,22 +397,16 @@ impl Bodies {
         &self.settings
     }
 
-    /// The fluid accelerations remembered for the modified law's `a_i`
-    /// (empty before the first evaluation). Part of the state a restart needs.
-    pub fn last_fluid_accelerations(&self) -> &[DVec2] {
-        &self.last_accel
-    }
-
     /// Restores a saved state at time `t`: each body's state (in order; fixed
-    /// and prescribed bodies take theirs from their motion), and the
-    /// remembered fluid accelerations.
-    pub fn restore(&mut self, t: f64, states: &[BodyState], last_accel: Vec<DVec2>) {
+    /// and prescribed bodies take theirs from their motion). The modified
+    /// law's `a_i` are the fluid solver's
+    /// ([`sph_fluid::Solver::set_accelerations`]).
+    pub fn restore(&mut self, t: f64, states: &[BodyState]) {
         for (body, s) in self.bodies.iter_mut().zip(states) {
             if body.dof.is_dynamic() {
                 body.state = *s;
             }
         }
-        self.last_accel = last_accel;
         self.place_prescribed(t);
         self.place_particles();
     }
@@ -454,6 +442,22 @@ impl Bodies {
                 p.vel[k] = s.vel + s.omega * arm.perp();
             }
         }
+    }
+
+    /// Every chunk's solid–fluid pair sums at `stage` (Eq. 13–18), with
+    /// `a_fluid` as Eq. 17's `a_i`, into the chunks' buffers.
+    fn pair_sums(&mut self, stage: &Stage<'_>, a_fluid: &[DVec2]) {
+        let h = stage.settings.h();
+        let mut chunks = std::mem::take(&mut self.chunks);
+        match stage.settings.kernel {
+            KernelKind::CubicSpline => {
+                self.with_viscosity(CubicSpline::new(h), stage, a_fluid, &mut chunks)
+            }
+            KernelKind::WendlandC2 => {
+                self.with_viscosity(WendlandC2::new(h), stage, a_fluid, &mut chunks)
+            }
+        }
+        self.chunks = chunks;
     }
 
     /// Chooses the fluid's viscous model for the solid–fluid interactions.
@@ -773,24 +777,15 @@ impl Coupling for Bodies {
         rates: &mut FluidRates,
         ode_rates: &mut [f64],
     ) -> Result<(), HookError> {
-        let n = stage.particles.len();
         // a_i for Eq. 17: the total acceleration at the previous evaluation,
         // or the fluid-only one at the very first.
-        if self.last_accel.len() != n {
-            self.last_accel = rates.dvel.clone();
-        }
-        let a_fluid = std::mem::take(&mut self.last_accel);
-        let s = stage.settings;
-        let h = s.h();
+        let a_fluid = if stage.previous_accel.len() == stage.particles.len() {
+            stage.previous_accel
+        } else {
+            &rates.dvel
+        };
+        self.pair_sums(stage, a_fluid);
         let mut chunks = std::mem::take(&mut self.chunks);
-        match s.kernel {
-            KernelKind::CubicSpline => {
-                self.with_viscosity(CubicSpline::new(h), stage, &a_fluid, &mut chunks)
-            }
-            KernelKind::WendlandC2 => {
-                self.with_viscosity(WendlandC2::new(h), stage, &a_fluid, &mut chunks)
-            }
-        }
         // Scatter to the fluid, add the consistent Eq. 17 terms where a law
         // defers them, and reduce per body, all in a fixed order (chunks are
         // in particle order), so the threads do not change the sums.
@@ -812,7 +807,7 @@ impl Coupling for Bodies {
                 &mut self.inertia_weights,
             );
             if let Err((i, s_i)) = solved {
-                (self.chunks, self.loads, self.last_accel) = (chunks, loads, a_fluid);
+                (self.chunks, self.loads) = (chunks, loads);
                 return Err(singular_inertia(i, s_i, stage));
             }
         }
@@ -839,9 +834,6 @@ impl Coupling for Bodies {
             let s = body.state;
             dy.copy_from_slice(&[s.vel.x, s.vel.y, s.omega, accel.x, accel.y, alpha]);
         }
-        // The total acceleration for the next evaluation's Eq. 17.
-        self.last_accel = a_fluid;
-        parallel_copy(&mut self.last_accel, &rates.dvel);
         Ok(())
     }
 
@@ -875,13 +867,6 @@ impl Coupling for Bodies {
                 sum.mass_w += mass_w;
                 sum.volume_w += volume_w;
             }
-        }
-    }
-
-    fn fluid_reordered(&mut self, perm: &Permutation) {
-        if self.last_accel.len() == perm.len() {
-            let mut scratch = Vec::new();
-            perm.apply(&mut self.last_accel, &mut scratch);
         }
     }
 }

@@ -71,6 +71,7 @@ fn bottom_row_change(walls_in_filter: bool) -> f64 {
         grid: cache.grid(),
         bbox: &bbox,
         settings: &settings,
+        previous_accel: &[],
     };
     bodies.add_shepard_sums(&stage, &mut sums);
     // The bottom row away from the side walls' corners.

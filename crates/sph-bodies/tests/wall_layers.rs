@@ -91,6 +91,7 @@ fn first_row_gradient(layers: usize) -> (f64, f64) {
         grid: &grid,
         bbox: &bbox,
         settings: &s,
+        previous_accel: &[],
     };
     bodies.add_concentration_gradient(&stage, &mut grad);
     (fluid_only, grad[middle].y)

@@ -171,9 +171,8 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     let restart = read_restart(&snap_dir.join(snapshot_name(last)), &names)?;
     *solver.particles_mut() = restart.fluid;
     solver.set_clock(restart.clock);
-    flume
-        .bodies
-        .restore(restart.clock.time, &restart.bodies, restart.last_accel);
+    solver.set_accelerations(restart.last_accel);
+    flume.bodies.restore(restart.clock.time, &restart.bodies);
     let n_total = solver.particles().len() + flume.bodies.particles().len();
     let mut entries = Vec::with_capacity(count);
     for k in 0..count {

@@ -24,6 +24,10 @@ pub struct Stage<'a> {
     pub bbox: &'a GridBox,
     /// The fluid's settings.
     pub settings: &'a FluidSettings,
+    /// Every fluid particle's total acceleration at the previous evaluation
+    /// (the fluid's own and every coupling's share), in the current particle
+    /// order; empty before the first evaluation and in the post-step views.
+    pub previous_accel: &'a [DVec2],
 }
 
 /// A participant in the fluid's time step: boundaries, rigid bodies, wave
@@ -39,7 +43,8 @@ pub struct Stage<'a> {
 ///    (boundary forces) and must fill the derivative of its ODE state.
 ///
 /// When `stage_rates` runs, `rates.dvel` holds the fluid-only accelerations of
-/// this stage, which is what the paper's modified force (Eq. 17) calls `a_i`.
+/// this stage, and [`Stage::previous_accel`] the total ones of the previous
+/// evaluation, which is what the paper's modified force (Eq. 17) calls `a_i`.
 pub trait Coupling: Send {
     /// Length of the extra ODE state integrated with the fluid (rigid bodies).
     fn ode_len(&self) -> usize {

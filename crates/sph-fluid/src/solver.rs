@@ -35,6 +35,9 @@ pub struct Solver {
     pub(crate) neighbours: NeighbourCache,
     pub(crate) pressure: PressureFields,
     pub(crate) rates: FluidRates,
+    /// During an evaluation, the previous evaluation's total accelerations
+    /// (`rates.dvel` holds them between evaluations); swapped, not copied.
+    previous_accel: Vec<DVec2>,
     pub(crate) rk4: Rk4Buffers,
     pub(crate) clock: Clock,
     pub(crate) last_step: Option<TimeStep>,
@@ -72,6 +75,7 @@ impl Solver {
             neighbours,
             pressure: PressureFields::default(),
             rates: FluidRates::default(),
+            previous_accel: Vec::new(),
             rk4: Rk4Buffers::default(),
             clock: Clock::default(),
             last_step: None,
@@ -128,6 +132,11 @@ impl Solver {
         let perm = self.neighbours.grid().sorting_permutation();
         if !perm.is_identity() {
             self.particles.permute(&perm);
+            if self.rates.dvel.len() == perm.len() {
+                let mut scratch = std::mem::take(&mut self.previous_accel);
+                perm.apply(&mut self.rates.dvel, &mut scratch);
+                self.previous_accel = scratch;
+            }
             coupling.fluid_reordered(&perm);
             self.bin_neighbours()?;
         }
@@ -173,6 +182,9 @@ impl Solver {
             self.pressure
                 .update(&self.particles, &self.eos, &self.settings);
         }
+        // The last evaluation's total accelerations become the previous
+        // ones; the pair loop overwrites every entry of the other buffer.
+        std::mem::swap(&mut self.rates.dvel, &mut self.previous_accel);
         evaluate_fluid_rates(
             &self.settings,
             &self.particles,
@@ -189,6 +201,7 @@ impl Solver {
             grid: self.neighbours.grid(),
             bbox: self.neighbours.bbox(),
             settings: &self.settings,
+            previous_accel: &self.previous_accel,
         };
         let result = coupling.stage_rates(&view, &mut self.rates, ode_rates);
         self.clock.evaluations += 1;
@@ -207,6 +220,7 @@ impl Solver {
             grid: self.neighbours.grid(),
             bbox: self.neighbours.bbox(),
             settings: &self.settings,
+            previous_accel: &[],
         }
     }
 
@@ -382,6 +396,19 @@ impl Solver {
             .par_iter()
             .map(|&rho| self.eos.pressure(rho))
             .collect()
+    }
+
+    /// Every fluid particle's total acceleration at the last evaluation,
+    /// with every coupling's share (empty before the first). The modified
+    /// force law (Eq. 17) reads it at the next one, so a restart needs it.
+    pub fn accelerations(&self) -> &[DVec2] {
+        &self.rates.dvel
+    }
+
+    /// Sets the last evaluation's accelerations, for a resumed run (one per
+    /// fluid particle, or empty).
+    pub fn set_accelerations(&mut self, accel: Vec<DVec2>) {
+        self.rates.dvel = accel;
     }
 
     /// Time, steps and evaluations.

@@ -91,9 +91,10 @@ fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) ->
     let mass: Vec<f64> = fluid.mass.iter().chain(&solid.mass).copied().collect();
     dataset1(&g, "mass", &mass)?;
 
-    // What a restart needs beyond the particles: the modified law's memory.
+    // What a restart needs beyond the particles: the modified law's memory,
+    // the last evaluation's accelerations.
     let state = file.create_group("state")?;
-    let accel = bodies.last_fluid_accelerations();
+    let accel = solver.accelerations();
     let flat_accel: Vec<f64> = accel.iter().flat_map(|v| [v.x, v.y]).collect();
     dataset2(&state, "last_fluid_acceleration", &flat_accel, accel.len())?;
 
