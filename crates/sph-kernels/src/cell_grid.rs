@@ -190,8 +190,21 @@ impl CellGrid {
         ) else {
             return stencil;
         };
-        let xs = axis_stencil(cx, self.dims[0], self.bbox.periodic_x);
         let ys = axis_stencil(cy, self.dims[1], self.bbox.periodic_y);
+        if !self.bbox.periodic_x {
+            // A row's cells lie next to each other in the sorted array, so
+            // its up to three cells are one range: two lookups a row, and the
+            // same ranges as the cell-by-cell loop below would merge.
+            let (x_lo, x_hi) = (cx.saturating_sub(1), (cx + 1).min(self.dims[0] - 1));
+            for &y in ys.as_slice() {
+                let row = y * self.dims[0];
+                let range =
+                    self.cell_start[row + x_lo] as usize..self.cell_start[row + x_hi + 1] as usize;
+                stencil.push(range);
+            }
+            return stencil;
+        }
+        let xs = axis_stencil(cx, self.dims[0], self.bbox.periodic_x);
         for &y in ys.as_slice() {
             let row = y * self.dims[0];
             for &x in xs.as_slice() {

@@ -136,6 +136,7 @@ impl SpongeLayer {
             SpongeModel::PerStep => 1.0,
             SpongeModel::TimeConsistent { reference_dt } => dt / reference_dt,
         };
+        let per_step = matches!(self.model, SpongeModel::PerStep);
         let profile = self.profile(dx);
         // In parallel: a layer is a pass over every particle after every step
         // (the wedge basin has three).
@@ -146,7 +147,9 @@ impl SpongeLayer {
             .with_min_len(4096)
             .for_each(|(p, u)| {
                 if let Some(x) = self.depth_into(*p) {
-                    *u *= profile.multiplier(x).powf(exponent);
+                    let m = profile.multiplier(x);
+                    // `powf(1.0)` is the identity; the call is not free.
+                    *u *= if per_step { m } else { m.powf(exponent) };
                 }
             });
     }
