@@ -10,7 +10,7 @@ use crate::timestep::TimeStep;
 use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
-use sph_kernels::{CellGrid, GridBox, NeighbourError};
+use sph_kernels::{CellGrid, GridBox, NeighbourError, parallel_copy};
 
 /// Where the run is in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -35,9 +35,12 @@ pub struct Solver {
     pub(crate) neighbours: NeighbourCache,
     pub(crate) pressure: PressureFields,
     pub(crate) rates: FluidRates,
-    /// During an evaluation, the previous evaluation's total accelerations
-    /// (`rates.dvel` holds them between evaluations); swapped, not copied.
+    /// The last evaluation's total accelerations, every coupling's share
+    /// included (empty before the first): during an evaluation, the previous
+    /// one's.
     previous_accel: Vec<DVec2>,
+    /// The other buffer of `previous_accel`'s reordering.
+    accel_scratch: Vec<DVec2>,
     pub(crate) rk4: Rk4Buffers,
     pub(crate) clock: Clock,
     pub(crate) last_step: Option<TimeStep>,
@@ -76,6 +79,7 @@ impl Solver {
             pressure: PressureFields::default(),
             rates: FluidRates::default(),
             previous_accel: Vec::new(),
+            accel_scratch: Vec::new(),
             rk4: Rk4Buffers::default(),
             clock: Clock::default(),
             last_step: None,
@@ -132,10 +136,8 @@ impl Solver {
         let perm = self.neighbours.grid().sorting_permutation();
         if !perm.is_identity() {
             self.particles.permute(&perm);
-            if self.rates.dvel.len() == perm.len() {
-                let mut scratch = std::mem::take(&mut self.previous_accel);
-                perm.apply(&mut self.rates.dvel, &mut scratch);
-                self.previous_accel = scratch;
+            if self.previous_accel.len() == perm.len() {
+                perm.apply(&mut self.previous_accel, &mut self.accel_scratch);
             }
             coupling.fluid_reordered(&perm);
             self.bin_neighbours()?;
@@ -182,9 +184,6 @@ impl Solver {
             self.pressure
                 .update(&self.particles, &self.eos, &self.settings);
         }
-        // The last evaluation's total accelerations become the previous
-        // ones; the pair loop overwrites every entry of the other buffer.
-        std::mem::swap(&mut self.rates.dvel, &mut self.previous_accel);
         evaluate_fluid_rates(
             &self.settings,
             &self.particles,
@@ -204,6 +203,13 @@ impl Solver {
             previous_accel: &self.previous_accel,
         };
         let result = coupling.stage_rates(&view, &mut self.rates, ode_rates);
+        // This evaluation's totals, for the next one's `previous_accel`.
+        // Copied, not swapped: with two buffers taking turns the pair loop
+        // and the last stage's update ran 2–3% slower at 10k particles, and
+        // copied here rather than before the next pair loop the stage update
+        // that follows finds them in the cache of the core that needs them
+        // (docs/performance.md, step 10).
+        parallel_copy(&mut self.previous_accel, &self.rates.dvel);
         self.clock.evaluations += 1;
         result.map_err(|source| self.hook_error(source))
     }
@@ -402,13 +408,13 @@ impl Solver {
     /// with every coupling's share (empty before the first). The modified
     /// force law (Eq. 17) reads it at the next one, so a restart needs it.
     pub fn accelerations(&self) -> &[DVec2] {
-        &self.rates.dvel
+        &self.previous_accel
     }
 
     /// Sets the last evaluation's accelerations, for a resumed run (one per
     /// fluid particle, or empty).
     pub fn set_accelerations(&mut self, accel: Vec<DVec2>) {
-        self.rates.dvel = accel;
+        self.previous_accel = accel;
     }
 
     /// Time, steps and evaluations.
