@@ -7,6 +7,7 @@ use crate::force_law::{
     pressure_wall_layers,
 };
 use crate::inertia::{InertialShare, add_consistent_inertia, singular_inertia};
+use crate::solid_neighbours::SolidNeighbours;
 use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
@@ -167,27 +168,58 @@ pub(crate) struct SolidChunk {
     /// Eq. 17's inertial terms left until `a_i` is known
     /// ([`crate::force_law::Eq17Acceleration::Consistent`]).
     pub(crate) inertia: Vec<InertialShare>,
+    /// The chunk's particles' fluid candidates, kept between stages.
+    pub(crate) neighbours: SolidNeighbours,
+}
+
+/// Calls `f(i, r_bi, r)` for every fluid particle `i` within `radius` of the
+/// chunk's `k`-th solid particle at `x_b`, from the chunk's kept lists where
+/// they are good (`listed`, [`SolidNeighbours::refresh`]) and from the grid
+/// otherwise: the same pairs in the same order either way.
+#[inline]
+fn fluid_within(
+    stage: &Stage<'_>,
+    listed: Option<&SolidNeighbours>,
+    k: usize,
+    x_b: DVec2,
+    radius: f64,
+    f: impl FnMut(usize, DVec2, f64),
+) {
+    match listed {
+        Some(lists) => lists.for_each_within(stage, k, x_b, radius, f),
+        None => stage
+            .grid
+            .for_each_within(&stage.particles.pos, x_b, radius, f),
+    }
 }
 
 /// The pressure a `Pressure` wall particle at `x_b` extrapolates from its
 /// fluid neighbours (Adami et al. 2012, Eq. 27, with `body_force = g − a_w`),
 /// calling `visit(i, r_bi, r, W, dW/dr)` for each neighbour on the way.
+///
+/// `listed` and `k` choose where the neighbours come from ([`fluid_within`]).
 fn extrapolated_pressure<K: Kernel>(
     kernel: &K,
     stage: &Stage<'_>,
+    (listed, k): (Option<&SolidNeighbours>, usize),
     x_b: DVec2,
     body_force: DVec2,
     mut visit: impl FnMut(usize, DVec2, f64, f64, f64),
 ) -> f64 {
     let fluid = stage.particles;
     let mut sums = PressureSums::default();
-    stage
-        .grid
-        .for_each_within(&fluid.pos, x_b, kernel.support_radius(), |i, r_bi, r| {
+    fluid_within(
+        stage,
+        listed,
+        k,
+        x_b,
+        kernel.support_radius(),
+        |i, r_bi, r| {
             let (w, dw) = kernel.value_and_derivative(r);
             sums.add(stage.pressure[i], fluid.rho[i], r_bi, w);
             visit(i, r_bi, r, w, dw);
-        });
+        },
+    );
     sums.pressure(body_force)
 }
 
@@ -559,14 +591,25 @@ impl Bodies {
         chunk.forces.clear();
         chunk.on_fluid.clear();
         chunk.inertia.clear();
-        for b in chunk.range.clone() {
+        let range = chunk.range.clone();
+        let listed = chunk
+            .neighbours
+            .refresh(stage, &sp.pos[range.clone()])
+            .then_some(&chunk.neighbours);
+        for (k, b) in range.clone().enumerate() {
             let (x_b, u_b) = (sp.pos[b], sp.vel[b]);
             let near = &mut chunk.scratch;
             near.clear();
-            let p_b =
-                extrapolated_pressure(&kernel, stage, x_b, body_force, |i, r_bi, r, _, dw| {
+            let p_b = extrapolated_pressure(
+                &kernel,
+                stage,
+                (listed, k),
+                x_b,
+                body_force,
+                |i, r_bi, r, _, dw| {
                     near.push((i as u32, r_bi, r, dw));
-                });
+                },
+            );
             let rho_b = tait.density(p_b);
             // The wall particle stands for its area dx·dx/β of water at ρ_b.
             let m_b = rho_b * sp.mass[b] / s.rho0;
@@ -626,6 +669,7 @@ impl Bodies {
                     let p_b = extrapolated_pressure(
                         &kernel,
                         stage,
+                        (None, 0),
                         sp.pos[b],
                         body_force,
                         |i, _, _, w, _| {
@@ -689,49 +733,56 @@ impl Bodies {
         chunk.forces.clear();
         chunk.on_fluid.clear();
         chunk.inertia.clear();
-        for b in chunk.range.clone() {
+        let range = chunk.range.clone();
+        let SolidChunk {
+            forces,
+            on_fluid,
+            inertia,
+            neighbours,
+            ..
+        } = chunk;
+        let listed = neighbours
+            .refresh(stage, &sp.pos[range.clone()])
+            .then_some(&*neighbours);
+        for (k, b) in range.clone().enumerate() {
             let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
             let mut force = DVec2::ZERO;
-            stage
-                .grid
-                .for_each_within(&fluid.pos, x_b, support, |i, r_bi, r| {
-                    let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
-                    let (w, dw) = kernel.value_and_derivative(r);
-                    let pair = SolidFluidPair {
-                        r_bi,
-                        r,
-                        k: k1d.value(r),
-                        w,
-                        m_i,
-                        rho_i,
-                        m_b,
-                        a_i: a_fluid[i],
-                    };
-                    let f_bi = law.solid_acceleration(&pair);
-                    // The wall's own velocity in u_ij (no-slip).
-                    let grad_w = grad_w_ib(r_bi, r, dw);
-                    let viscous = visc.pair(&ViscousPair {
-                        m_j: m_b,
-                        rho_i,
-                        rho_j: rho0,
-                        r_ij: -r_bi,
-                        r2: r * r,
-                        u_ij: fluid.vel[i] - u_b,
-                        grad_w,
-                    });
-                    force += m_b * f_bi - m_i * viscous;
-                    chunk
-                        .on_fluid
-                        .push((i as u32, -(m_b / m_i) * f_bi + viscous, 0.0));
-                    if L::DEFERS_INERTIA {
-                        chunk.inertia.push(InertialShare {
-                            b: (b - chunk.range.start) as u32,
-                            i: i as u32,
-                            q: m_b * w / rho_i,
-                        });
-                    }
+            fluid_within(stage, listed, k, x_b, support, |i, r_bi, r| {
+                let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
+                let (w, dw) = kernel.value_and_derivative(r);
+                let pair = SolidFluidPair {
+                    r_bi,
+                    r,
+                    k: k1d.value(r),
+                    w,
+                    m_i,
+                    rho_i,
+                    m_b,
+                    a_i: a_fluid[i],
+                };
+                let f_bi = law.solid_acceleration(&pair);
+                // The wall's own velocity in u_ij (no-slip).
+                let grad_w = grad_w_ib(r_bi, r, dw);
+                let viscous = visc.pair(&ViscousPair {
+                    m_j: m_b,
+                    rho_i,
+                    rho_j: rho0,
+                    r_ij: -r_bi,
+                    r2: r * r,
+                    u_ij: fluid.vel[i] - u_b,
+                    grad_w,
                 });
-            chunk.forces.push(force);
+                force += m_b * f_bi - m_i * viscous;
+                on_fluid.push((i as u32, -(m_b / m_i) * f_bi + viscous, 0.0));
+                if L::DEFERS_INERTIA {
+                    inertia.push(InertialShare {
+                        b: (b - range.start) as u32,
+                        i: i as u32,
+                        q: m_b * w / rho_i,
+                    });
+                }
+            });
+            forces.push(force);
         }
     }
 }

@@ -29,6 +29,7 @@ mod geometry;
 mod inertia;
 pub mod scenes;
 mod settings;
+mod solid_neighbours;
 pub mod wall_pressure;
 pub mod wedge_entry;
 

@@ -72,6 +72,7 @@ fn bottom_row_change(walls_in_filter: bool) -> f64 {
         bbox: &bbox,
         settings: &settings,
         previous_accel: &[],
+        reference: &[],
     };
     bodies.add_shepard_sums(&stage, &mut sums);
     // The bottom row away from the side walls' corners.

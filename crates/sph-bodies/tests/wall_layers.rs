@@ -92,6 +92,7 @@ fn first_row_gradient(layers: usize) -> (f64, f64) {
         bbox: &bbox,
         settings: &s,
         previous_accel: &[],
+        reference: &[],
     };
     bodies.add_concentration_gradient(&stage, &mut grad);
     (fluid_only, grad[middle].y)

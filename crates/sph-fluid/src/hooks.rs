@@ -20,6 +20,10 @@ pub struct Stage<'a> {
     /// `2h` around a point finds every fluid particle within `2h` of it (the
     /// grid's radius includes the skin, which covers the motion since).
     pub grid: &'a CellGrid,
+    /// The fluid positions `grid` was binned at (empty when unknown). A
+    /// query of radius up to the grid's own radius around a point is exact
+    /// on these, where on the current positions it is exact only up to `2h`.
+    pub reference: &'a [DVec2],
     /// The search box (for minimum-image separations).
     pub bbox: &'a GridBox,
     /// The fluid's settings.

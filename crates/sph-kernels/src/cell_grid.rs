@@ -4,6 +4,7 @@ use crate::{GridBox, NeighbourError, Permutation};
 use glam::DVec2;
 use rayon::prelude::*;
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Relative margin by which a cell side exceeds the search radius, so that
 /// rounding in the cell index can never hide a pair closer than the radius.
@@ -32,6 +33,15 @@ pub struct CellGrid {
     sorted: Vec<u32>,
     /// The cell of each particle.
     cell_of: Vec<u32>,
+    /// Changes at every rebuild (see [`CellGrid::generation`]).
+    generation: u64,
+}
+
+/// Where the grids' generations come from: unique in the process.
+static GENERATIONS: AtomicU64 = AtomicU64::new(0);
+
+fn next_generation() -> u64 {
+    GENERATIONS.fetch_add(1, Ordering::Relaxed)
 }
 
 impl CellGrid {
@@ -78,6 +88,7 @@ impl CellGrid {
             cell_start: vec![0; ncells + 1],
             sorted: Vec::new(),
             cell_of: Vec::new(),
+            generation: next_generation(),
         })
     }
 
@@ -94,6 +105,7 @@ impl CellGrid {
     /// box along a non-periodic axis; the grid is then left empty.
     pub fn rebuild(&mut self, positions: &[DVec2]) -> Result<(), NeighbourError> {
         let n = positions.len();
+        self.generation = next_generation();
         if n >= u32::MAX as usize {
             return Err(NeighbourError::TooManyParticles(n));
         }
@@ -184,10 +196,7 @@ impl CellGrid {
     /// short periodic axis has fewer than three cells).
     pub fn stencil_ranges(&self, p: DVec2) -> Stencil {
         let mut stencil = Stencil::default();
-        let (Some(cx), Some(cy)) = (
-            self.axis_cell(p.x, 0, self.bbox.periodic_x, true),
-            self.axis_cell(p.y, 1, self.bbox.periodic_y, true),
-        ) else {
+        let Some([cx, cy]) = self.query_cell(p) else {
             return stencil;
         };
         let ys = axis_stencil(cy, self.dims[1], self.bbox.periodic_y);
@@ -240,6 +249,24 @@ impl CellGrid {
                 }
             }
         }
+    }
+
+    /// The cell `[cx, cy]` whose 3×3 block a query at `p` visits (a point
+    /// outside a bounded axis is clamped to its edge cell); `None` for a
+    /// non-finite point. Two points in the same cell see the same
+    /// [`CellGrid::stencil_ranges`].
+    pub fn query_cell(&self, p: DVec2) -> Option<[usize; 2]> {
+        Some([
+            self.axis_cell(p.x, 0, self.bbox.periodic_x, true)?,
+            self.axis_cell(p.y, 1, self.bbox.periodic_y, true)?,
+        ])
+    }
+
+    /// A number that changes at every [`CellGrid::rebuild`] and that no
+    /// other grid of the process has had: what a cache built on the grid's
+    /// contents compares to know they are still the same.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// The box the grid covers.

@@ -59,6 +59,7 @@ fn the_flume_passes_the_walls_share_of_the_filter_and_the_shifting_on() {
         bbox: &bbox,
         settings: &settings,
         previous_accel: &[],
+        reference: &[],
     };
     let n = fluid.len();
     let (mut direct, mut through) = (
