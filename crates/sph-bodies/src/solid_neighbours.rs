@@ -50,7 +50,8 @@ impl SolidNeighbours {
             && self.made_at.len() == positions.len()
             && positions.iter().enumerate().all(|(k, &x)| {
                 grid.query_cell(x) == self.cells[k]
-                    && grid.bbox().min_image(x - self.made_at[k]).length() <= half_skin
+                    && grid.bbox().min_image(x - self.made_at[k]).length_squared()
+                        <= half_skin * half_skin
             });
         if still_good {
             return true;
@@ -78,6 +79,12 @@ impl SolidNeighbours {
     /// `stage.grid.for_each_within(fluid, x_b, radius, f)` calls, in the same
     /// order. Only after [`SolidNeighbours::refresh`] returned `true` for
     /// this stage.
+    ///
+    /// The loop is `CellGrid::for_each_within`'s test written out again on
+    /// purpose: called through one shared function from both places, the
+    /// caller's closure (the force law) was no longer inlined and the
+    /// wedge ran 3% more instructions. The unit test below holds the two to
+    /// the same bits.
     #[inline]
     pub(crate) fn for_each_within(
         &self,
