@@ -13,7 +13,9 @@ const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
 /// Where each stage sits in the step, as a fraction of `dt`.
 const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
 
-/// One particle's state and running sums, as the stage update writes them.
+/// One particle's state and running sums, as the stage update writes them,
+/// and its copy of the stage's total acceleration (the next evaluation's
+/// `Stage::previous_accel`).
 type StageState<'a> = (
     &'a mut DVec2,
     &'a mut DVec2,
@@ -21,6 +23,7 @@ type StageState<'a> = (
     &'a mut DVec2,
     &'a mut DVec2,
     &'a mut f64,
+    &'a mut DVec2,
 );
 
 /// One particle's start-of-step state and current rates.
@@ -131,8 +134,9 @@ impl Solver {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let r = &self.rates;
-        let advance = |(pos, vel, rho, s_pos, s_vel, s_rho): StageState<'_>,
+        let advance = |(pos, vel, rho, s_pos, s_vel, s_rho, prev): StageState<'_>,
                        (pos0, vel0, rho0, dvel, drho): StageRates<'_>| {
+            *prev = *dvel;
             let k_pos = *vel;
             if first {
                 *s_pos = w * k_pos;
@@ -148,7 +152,8 @@ impl Solver {
             *rho = *rho0 + a * *drho;
             (*pos, *vel, *rho)
         };
-        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, r);
+        let prev = &mut self.previous_accel;
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, prev, b, r);
         let reference = self.neighbours.reference();
         self.prepared = None;
         if reference.len() != p.mass.len() {
@@ -195,13 +200,15 @@ impl Solver {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let r = &self.rates;
-        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, r);
+        let prev = &mut self.previous_accel;
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, prev, b, r);
         state
             .into_par_iter()
             .zip(start.into_par_iter())
             .with_min_len(1024)
             .for_each(
-                |((pos, vel, rho, s_pos, s_vel, s_rho), (pos0, vel0, rho0, dvel, drho))| {
+                |((pos, vel, rho, s_pos, s_vel, s_rho, prev), (pos0, vel0, rho0, dvel, drho))| {
+                    *prev = *dvel;
                     *s_pos += w * *vel;
                     *s_vel += w * *dvel;
                     *s_rho += w * *drho;
@@ -216,12 +223,14 @@ impl Solver {
 }
 
 /// What a stage update walks, particle by particle: the state and running
-/// sums it writes, and the start-of-step state and stage rates it reads.
+/// sums it writes with the copy of the stage's accelerations (`prev`, sized
+/// here), and the start-of-step state and stage rates it reads.
 #[allow(clippy::type_complexity)]
 fn stage_arrays<'a>(
     pos: &'a mut [DVec2],
     vel: &'a mut [DVec2],
     rho: &'a mut [f64],
+    prev: &'a mut Vec<DVec2>,
     b: &'a mut Rk4Buffers,
     r: &'a FluidRates,
 ) -> (
@@ -232,9 +241,11 @@ fn stage_arrays<'a>(
         &'a mut [DVec2],
         &'a mut [DVec2],
         &'a mut [f64],
+        &'a mut [DVec2],
     ),
     (&'a [DVec2], &'a [DVec2], &'a [f64], &'a [DVec2], &'a [f64]),
 ) {
+    prev.resize(pos.len(), DVec2::ZERO);
     (
         (
             pos,
@@ -243,6 +254,7 @@ fn stage_arrays<'a>(
             &mut b.sum_pos,
             &mut b.sum_vel,
             &mut b.sum_rho,
+            prev,
         ),
         (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho),
     )

@@ -10,7 +10,7 @@ use crate::timestep::TimeStep;
 use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
-use sph_kernels::{CellGrid, GridBox, NeighbourError, parallel_copy};
+use sph_kernels::{CellGrid, GridBox, NeighbourError};
 
 /// Where the run is in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -38,7 +38,7 @@ pub struct Solver {
     /// The last evaluation's total accelerations, every coupling's share
     /// included (empty before the first): during an evaluation, the previous
     /// one's.
-    previous_accel: Vec<DVec2>,
+    pub(crate) previous_accel: Vec<DVec2>,
     /// The other buffer of `previous_accel`'s reordering.
     accel_scratch: Vec<DVec2>,
     pub(crate) rk4: Rk4Buffers,
@@ -204,13 +204,10 @@ impl Solver {
             previous_accel: &self.previous_accel,
         };
         let result = coupling.stage_rates(&view, &mut self.rates, ode_rates);
-        // This evaluation's totals, for the next one's `previous_accel`.
-        // Copied, not swapped: with two buffers taking turns the pair loop
-        // and the last stage's update ran 2–3% slower at 10k particles, and
-        // copied here rather than before the next pair loop the stage update
-        // that follows finds them in the cache of the core that needs them
-        // (docs/performance.md, step 10).
-        parallel_copy(&mut self.previous_accel, &self.rates.dvel);
+        // This evaluation's totals become the next one's `previous_accel` in
+        // the stage update that follows (`rk4.rs`), which reads them anyway:
+        // a separate copy was one more parallel region an evaluation
+        // (docs/performance.md, step 11).
         self.clock.evaluations += 1;
         result.map_err(|source| self.hook_error(source))
     }
