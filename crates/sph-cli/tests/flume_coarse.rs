@@ -39,7 +39,8 @@ fn the_coarse_flume_makes_its_wave_and_the_sponge_absorbs_it() {
     let reflection: Vec<f64> = report.pairs.iter().filter_map(|p| p.reflection).collect();
     let k_r = reflection.iter().sum::<f64>() / reflection.len() as f64;
     println!("H/target at 0.5 L {h_half:.3}, at 1 L {h_one:.3}; mean K_r {k_r:.3}");
-    // Measured 1.037 and 1.037 on this machine (the paper's cubic spline at
+    // Measured 0.970 and 0.920 (1.037 and 1.037 with the paper's Shepard
+    // filter, which lets the water settle; the paper's cubic spline at
     // h = 1.33 dx read 0.91 and 0.82 here: the flume's Wendland C2 at
     // h = 2 dx is what keeps the height, docs/waves.md). At H/dx = 1.2 a
     // gauge reads the surface to about dx/4 = 12 mm of 60 mm at any one
@@ -61,6 +62,33 @@ fn the_coarse_flume_makes_its_wave_and_the_sponge_absorbs_it() {
         reflection.len() >= 4 && k_r < 0.08,
         "reflection {k_r:.3} over {} pairs",
         reflection.len()
+    );
+    // The mean level at the gauges, read literally (no allowance for the
+    // -0.80 mm set-down of generation). With the paper's Shepard filter the
+    // water settled onto the floor and the gauges sank by millimetres; the
+    // case's filter on the departure from hydrostatics holds it.
+    let level = report
+        .gauges
+        .iter()
+        .map(|g| g.mean_change.abs())
+        .fold(0.0, f64::max);
+    println!(
+        "gauges' mean level changes (mm): {:?}",
+        report
+            .gauges
+            .iter()
+            .map(|g| (1e4 * g.mean_change).round() / 10.0)
+            .collect::<Vec<_>>()
+    );
+    // Measured -0.3 to +0.2 mm; with Eq. 7–8 (`--set
+    // 'fluid.density_filter={"Shepard":{"every":20}}'`) the same run's gauges
+    // read -9.3 to -9.1 mm. The 1 mm: a gauge reads the surface to
+    // about dx/4 at a time, and the mean over five periods (300 samples)
+    // averages most of that away, as the measurement shows.
+    assert!(
+        level < 1e-3,
+        "a gauge's mean level moved {:.2} mm",
+        1e3 * level
     );
     // Mass: the masses are fixed, so the fluid's volume Σ m/ρ (the `volume`
     // probe) is the flume's mean level times its length, and it moves only

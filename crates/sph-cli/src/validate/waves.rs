@@ -104,14 +104,9 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         Tier::Full => 0.05,
         Tier::Quick => 0.10,
     };
-    let level_max = match tier {
-        Tier::Full => 1.0,
-        Tier::Quick => 0.15 * dx * 1e3,
-    };
-    let set_down = report.generation_set_down.unwrap_or(0.0);
-    let gauge_residual = (f.gauge_level.0 - set_down)
-        .abs()
-        .max((f.gauge_level.1 - set_down).abs());
+    // The gauges' own mean levels, read literally: no allowance for the
+    // set-down of generation (reported beside them).
+    let gauge_change = f.gauge_level.0.abs().max(f.gauge_level.1.abs());
     let checks = vec![
         Check::within(
             "H at 1 L / target H",
@@ -142,15 +137,17 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             "the sponge is what absorbs: the bare end wall must reflect several times more",
         ),
         Check::at_most(
-            "largest distance of a gauge's mean level change from the set-down of generation (mm)",
-            1e3 * gauge_residual,
-            level_max,
+            "largest change of a gauge's mean level since t = 0 (mm)",
+            1e3 * gauge_change,
+            1.0,
             if tier == Tier::Full {
-                "the issue's 1 mm, less the set-down q/√(gd) that first-order generation causes"
+                "the issue's 1 mm, read at the gauges with no allowance for the set-down of \
+                 generation (-0.80 mm here, reported above)"
             } else {
-                "0.15 dx: a gauge reads the initial lattice's surface to 0.1 dx (its test), and at \
-                 this spacing the paper's Shepard filter lets the water settle onto the floor by \
-                 about 1 mm in the first 5 s (docs/waves.md, \"The mean level\")"
+                "the issue's 1 mm. At dx = 0.02 m a gauge reads the surface to about dx/4 = 5 mm \
+                 at a time; the mean over five periods (300 samples) is good to a few tenths of a \
+                 millimetre. With the paper's Shepard filter the water settled onto the floor and \
+                 the gauges read -3.0 to -3.5 mm here (docs/waves.md, \"The mean level\")"
             },
         ),
         Check::at_most(
@@ -288,8 +285,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
          (S/2) sin ωt puts no net volume in, while the wave train carries the Stokes drift's \
          q = gH²/(8C) = {:.3e} m²/s downstream, and the long wave that carries the return current \
          −q/d lowers the level by q/√(gd) = {} mm (`sph_waves::mean_flow`; the set-down of \
-         first-order generation); the check below compares the gauges with it. What is left is \
-         not the fluid's volume; docs/waves.md, \"The mean level\", has what is known.\n\n",
+         first-order generation). The check below reads the gauges as they are, with no allowance \
+         for it. The flume cases filter the density's departure from hydrostatics \
+         (`HydrostaticShepard`), not the density itself as the paper's Eq. 7–8 does, which lets \
+         the water settle onto the floor; docs/waves.md, \"The mean level\".\n\n",
         fmt(f.wavelength),
         fmt(fb.wavelength),
         fmt(f.reflection.0),
