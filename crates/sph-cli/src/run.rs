@@ -3,7 +3,7 @@
 use crate::case::{Case, build};
 use crate::output::lines::LineFiles;
 use crate::output::probes;
-use crate::output::snapshot::{read_restart, snapshot_files, snapshot_name, write_snapshot};
+use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
 use crate::output::summary::Summary;
 use crate::output::xdmf::{Entry, write_xdmf};
 use anyhow::{Context, Result};
@@ -34,6 +34,8 @@ struct Progress {
     solver: Solver,
     flume: Flume,
     entries: Vec<Entry>,
+    /// The next snapshot's index (one past the last on disk).
+    next_index: usize,
     probe_file: BufWriter<std::fs::File>,
     line_files: LineFiles,
     next_output: f64,
@@ -130,8 +132,11 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     };
     write_summary(dir, &summary)?;
     if let Some(e) = failure {
-        let last = snap_dir.join(snapshot_name(run.entries.len() - 1));
-        anyhow::bail!("{e}\nthe last good snapshot is {}", last.display());
+        let last = run.entries.last().map_or_else(
+            || "none".to_string(),
+            |entry| snap_dir.join(&entry.file).display().to_string(),
+        );
+        anyhow::bail!("{e}\nthe last good snapshot is {last}");
     }
     Ok(summary)
 }
@@ -146,6 +151,7 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
         solver: built.solver,
         flume: built.flume,
         entries: Vec::new(),
+        next_index: 0,
         probe_file,
         line_files: LineFiles::create(dir, &case.probes)?,
         next_output: case.time.output_interval,
@@ -155,16 +161,14 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
     Ok(run)
 }
 
-/// Continues from the last complete snapshot in `dir`.
+/// Continues from the last complete snapshot in `dir`; earlier ones may
+/// have been deleted.
 fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     let snap_dir = dir.join("snapshots");
-    let count = snapshot_files(&snap_dir).len();
-    anyhow::ensure!(
-        count > 0,
-        "nothing to resume: {} has no snapshots",
-        snap_dir.display()
-    );
-    let last = count - 1;
+    let indices = snapshot_indices(&snap_dir);
+    let Some(&last) = indices.last() else {
+        anyhow::bail!("nothing to resume: {} has no snapshots", snap_dir.display());
+    };
     let built = build(case)?;
     let (mut solver, mut flume) = (built.solver, built.flume);
     let names: Vec<String> = case.bodies.iter().map(|b| b.name.clone()).collect();
@@ -174,8 +178,8 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     solver.set_accelerations(restart.last_accel);
     flume.bodies.restore(restart.clock.time, &restart.bodies);
     let n_total = solver.particles().len() + flume.bodies.particles().len();
-    let mut entries = Vec::with_capacity(count);
-    for k in 0..count {
+    let mut entries = Vec::with_capacity(indices.len());
+    for &k in &indices {
         let file = hdf5::File::open(snap_dir.join(snapshot_name(k)))?;
         entries.push(Entry {
             time: file.attr("time")?.read_scalar()?,
@@ -194,6 +198,7 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
         solver,
         flume,
         entries,
+        next_index: last + 1,
         probe_file,
         line_files: LineFiles::resume(dir, &case.probes, t)?,
         next_output,
@@ -203,7 +208,8 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
 
 /// Snapshot, index and probe row at the current time.
 fn write_output(case: &Case, dir: &Path, case_text: &str, run: &mut Progress) -> Result<()> {
-    let index = run.entries.len();
+    let index = run.next_index;
+    run.next_index += 1;
     write_snapshot(
         &dir.join("snapshots"),
         index,

@@ -76,6 +76,49 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
         3,
         "the index covers the snapshots of both parts"
     );
+
+    // The same first half kept with only its last snapshot (what
+    // validation/keep-records keeps of an unfinished run): the resume
+    // continues from it, numbers the next snapshot after it, and ends on
+    // the same bits.
+    let c = tmp.path().join("c");
+    run(&[
+        "demo",
+        "--t-end",
+        "0.02",
+        "--out",
+        c.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        law,
+    ]);
+    std::fs::remove_file(c.join("snapshots/snap_000000.h5")).unwrap();
+    run(&[
+        "run",
+        "--resume",
+        c.to_str().unwrap(),
+        "--t-end",
+        "0.04",
+        "--quiet",
+    ]);
+    assert!(!c.join("snapshots/snap_000000.h5").exists());
+    let fc = hdf5::File::open(c.join("snapshots/snap_000002.h5")).unwrap();
+    assert_eq!(step(&fa), step(&fc), "same number of steps");
+    for name in ["position", "velocity", "density", "pressure"] {
+        let (x, y) = (field(&fa, name), field(&fc, name));
+        let same = x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits());
+        assert!(
+            same,
+            "{name} differs after the resume from the last snapshot alone"
+        );
+    }
+    assert_eq!(rows(&a), rows(&c), "probes.csv continues seamlessly");
+    let xdmf = std::fs::read_to_string(c.join("snapshots.xdmf")).unwrap();
+    assert_eq!(
+        xdmf.matches("<Grid Name=\"t=").count(),
+        2,
+        "the index covers the snapshots on disk"
+    );
 }
 
 /// A validation runner into `out`, and the demo case's own spacing.

@@ -203,12 +203,34 @@ pub fn fluid_volume(path: &Path) -> Result<(f64, f64)> {
     Ok((r.clock.time, volume))
 }
 
-/// The snapshots `snap_000000.h5, snap_000001.h5, …` in `dir`, up to the
-/// first missing one.
+/// The indices of the snapshots `snap_NNNNNN.h5` in `dir`, in order. They
+/// run from 0 without a gap unless some were deleted (a run kept with only
+/// its last snapshot, `validation/keep-records`); a resumed run continues
+/// from the last.
+pub fn snapshot_indices(dir: &Path) -> Vec<usize> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut indices: Vec<usize> = entries
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            let digits = name.strip_prefix("snap_")?.strip_suffix(".h5")?;
+            let index = (digits.len() == 6)
+                .then(|| digits.parse::<usize>().ok())
+                .flatten()?;
+            (snapshot_name(index) == name).then_some(index)
+        })
+        .collect();
+    indices.sort_unstable();
+    indices
+}
+
+/// The snapshot files in `dir`, in order ([`snapshot_indices`]).
 pub fn snapshot_files(dir: &Path) -> Vec<PathBuf> {
-    (0..)
+    snapshot_indices(dir)
+        .into_iter()
         .map(|k| dir.join(snapshot_name(k)))
-        .take_while(|p| p.is_file())
+        .filter(|p| p.is_file())
         .collect()
 }
 

@@ -174,10 +174,8 @@ fn resumable(dir: &Path, case: &Case) -> bool {
         .ok()
         .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
         .map(|s| s.exit_state);
-    let first_snapshot = dir
-        .join("snapshots")
-        .join(crate::output::snapshot::snapshot_name(0));
-    same && first_snapshot.is_file() && state.is_none_or(|s| s == "interrupted")
+    let snapshots = crate::output::snapshot::snapshot_indices(&dir.join("snapshots"));
+    same && !snapshots.is_empty() && state.is_none_or(|s| s == "interrupted")
 }
 
 /// Reads a CSV of numbers with a header: (column names, rows).
