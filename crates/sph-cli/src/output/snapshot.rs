@@ -215,9 +215,8 @@ pub fn snapshot_indices(dir: &Path) -> Vec<usize> {
         .filter_map(|e| {
             let name = e.ok()?.file_name().into_string().ok()?;
             let digits = name.strip_prefix("snap_")?.strip_suffix(".h5")?;
-            let index = (digits.len() == 6)
-                .then(|| digits.parse::<usize>().ok())
-                .flatten()?;
+            let index = digits.parse::<usize>().ok()?;
+            // Only the names `snapshot_name` writes (six digits, no sign).
             (snapshot_name(index) == name).then_some(index)
         })
         .collect();
