@@ -4,7 +4,7 @@ use crate::case::{Case, build};
 use crate::output::lines::LineFiles;
 use crate::output::probes;
 use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
-use crate::output::summary::Summary;
+use crate::output::summary::{EarlierTotals, Summary};
 use crate::output::xdmf::{Entry, write_xdmf};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -40,6 +40,8 @@ struct Progress {
     line_files: LineFiles,
     next_output: f64,
     next_probe: f64,
+    /// What the earlier invocations of a resumed run took.
+    earlier: EarlierTotals,
 }
 
 /// The first multiple of `interval` after `t` (a time within 1e-12 s of a
@@ -106,8 +108,10 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         }
     }
     bar.finish_and_clear();
-    let wall = started.elapsed().as_secs_f64();
+    let earlier = run.earlier;
+    let wall = earlier.wall_seconds + started.elapsed().as_secs_f64();
     let clock = run.solver.clock();
+    let timed_steps = earlier.timed_steps + (clock.step - first_step);
     let nf = run.solver.particles().len();
     let summary = Summary {
         case: case.name.clone(),
@@ -117,9 +121,10 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         evaluations: clock.evaluations,
         simulated_time: clock.time,
         wall_seconds: wall,
-        particle_evaluations_per_second: 4.0 * (clock.step - first_step) as f64 * nf as f64
-            / wall.max(1e-9),
-        neighbour_builds: run.solver.neighbour_builds(),
+        particle_evaluations_per_second: 4.0 * timed_steps as f64 * nf as f64 / wall.max(1e-9),
+        neighbour_builds: earlier.neighbour_builds + run.solver.neighbour_builds(),
+        timed_steps: Some(timed_steps),
+        invocations: earlier.invocations + 1,
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
         exit_state: match (&failure, interrupted) {
@@ -156,6 +161,7 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
         line_files: LineFiles::create(dir, &case.probes)?,
         next_output: case.time.output_interval,
         next_probe: case.time.probe_interval(),
+        earlier: EarlierTotals::default(),
     };
     write_output(case, dir, case_text, &mut run)?;
     Ok(run)
@@ -203,7 +209,19 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
         line_files: LineFiles::resume(dir, &case.probes, t)?,
         next_output,
         next_probe,
+        earlier: earlier_totals(dir),
     })
+}
+
+/// The totals of the invocations before a resume, from the `summary.json`
+/// the last one wrote; none when it is missing or unreadable (a killed run
+/// writes none), so that only the time that was recorded is counted.
+fn earlier_totals(dir: &Path) -> EarlierTotals {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|text| serde_json::from_str::<Summary>(&text).ok())
+        .map(|s| s.earlier_totals())
+        .unwrap_or_default()
 }
 
 /// Snapshot, index and probe row at the current time.

@@ -16,6 +16,10 @@ fn last_snapshot(dir: &Path) -> hdf5::File {
     hdf5::File::open(snaps.join(format!("snap_{:06}.h5", n - 1))).unwrap()
 }
 
+fn summary(dir: &Path) -> sph_cli::output::summary::Summary {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
 fn field(file: &hdf5::File, name: &str) -> Vec<f64> {
     file.dataset(&format!("particles/{name}"))
         .unwrap()
@@ -49,6 +53,7 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
         "--set",
         law,
     ]);
+    let half = summary(&b);
     run(&[
         "run",
         "--resume",
@@ -57,6 +62,20 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
         "0.04",
         "--quiet",
     ]);
+    // The summary counts both invocations: the first half's wall time and
+    // list builds are carried over, and every step was timed once.
+    let (whole, resumed) = (summary(&a), summary(&b));
+    assert_eq!(resumed.steps, whole.steps);
+    assert_eq!(resumed.timed_steps, Some(whole.steps));
+    assert_eq!((half.invocations, resumed.invocations), (1, 2));
+    assert!(resumed.wall_seconds > half.wall_seconds);
+    assert!(resumed.neighbour_builds > half.neighbour_builds);
+    let rate = 4.0 * whole.steps as f64 * whole.fluid_particles as f64 / resumed.wall_seconds;
+    approx::assert_relative_eq!(
+        resumed.particle_evaluations_per_second,
+        rate,
+        max_relative = 1e-12
+    );
 
     let (fa, fb) = (last_snapshot(&a), last_snapshot(&b));
     let step = |f: &hdf5::File| f.attr("step").unwrap().read_scalar::<u64>().unwrap();

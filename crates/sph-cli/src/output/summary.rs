@@ -2,6 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
+fn one() -> u32 {
+    1
+}
+
 /// The run's totals.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Summary {
@@ -17,15 +21,25 @@ pub struct Summary {
     pub evaluations: u64,
     /// Simulated time reached, s.
     pub simulated_time: f64,
-    /// Wall-clock seconds of the time loop.
+    /// Wall-clock seconds of the time loop, summed over the invocations of a
+    /// resumed run (those whose `summary.json` was there to resume from).
     pub wall_seconds: f64,
-    /// Fluid particle-evaluations per wall second.
+    /// Fluid particle-evaluations per wall second: fluid particles × four
+    /// evaluations × [`Summary::timed_steps`] / [`Summary::wall_seconds`].
     pub particle_evaluations_per_second: f64,
-    /// Neighbour-list builds in this invocation (a list with a skin serves
-    /// the steps until some particle has moved half the skin; moving water
-    /// rebuilds more often than water at rest).
+    /// Neighbour-list builds, summed like [`Summary::wall_seconds`] (a list
+    /// with a skin serves the steps until some particle has moved half the
+    /// skin; moving water rebuilds more often than water at rest).
     #[serde(default)]
     pub neighbour_builds: u64,
+    /// Steps taken within [`Summary::wall_seconds`]: [`Summary::steps`] for
+    /// a run in one go; steps redone after a resume count again. Absent
+    /// from older files, where it was `steps`.
+    #[serde(default)]
+    pub timed_steps: Option<u64>,
+    /// How many invocations of `sph-cli` ran it: 1, plus one a resume.
+    #[serde(default = "one")]
+    pub invocations: u32,
     /// Snapshots written.
     pub snapshots: usize,
     /// Threads used.
@@ -34,4 +48,64 @@ pub struct Summary {
     pub exit_state: String,
     /// The error, when failed.
     pub error: Option<String>,
+}
+
+impl Summary {
+    /// The wall time for a report: "644 s wall", or "7237 s wall over 2
+    /// invocations" for a resumed run.
+    pub fn wall_text(&self) -> String {
+        match self.invocations {
+            0 | 1 => format!("{:.0} s wall", self.wall_seconds),
+            n => format!("{:.0} s wall over {n} invocations", self.wall_seconds),
+        }
+    }
+
+    /// What an earlier invocation of a resumed run adds to this one's
+    /// totals: its wall seconds, timed steps, neighbour builds and
+    /// invocations.
+    pub fn earlier_totals(&self) -> EarlierTotals {
+        EarlierTotals {
+            wall_seconds: self.wall_seconds,
+            timed_steps: self.timed_steps.unwrap_or(self.steps),
+            neighbour_builds: self.neighbour_builds,
+            invocations: self.invocations,
+        }
+    }
+}
+
+/// The timing totals a resumed run carries over from its earlier
+/// invocations ([`Summary::earlier_totals`]); zero for a fresh run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EarlierTotals {
+    /// Wall-clock seconds.
+    pub wall_seconds: f64,
+    /// Steps taken in them.
+    pub timed_steps: u64,
+    /// Neighbour-list builds.
+    pub neighbour_builds: u64,
+    /// Invocations.
+    pub invocations: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_older_summary_reads_as_one_invocation_with_every_step_timed() {
+        let text = r#"{"case": "demo", "fluid_particles": 10, "boundary_particles": 2,
+            "steps": 7, "evaluations": 28, "simulated_time": 0.1, "wall_seconds": 2.4,
+            "particle_evaluations_per_second": 116.7, "snapshots": 2, "threads": 2,
+            "exit_state": "interrupted", "error": null}"#;
+        let old: Summary = serde_json::from_str(text).unwrap();
+        let totals = old.earlier_totals();
+        assert_eq!((totals.timed_steps, totals.invocations), (7, 1));
+        assert_eq!(totals.wall_seconds, 2.4);
+        assert_eq!(old.wall_text(), "2 s wall");
+        let resumed = Summary {
+            invocations: 2,
+            ..old
+        };
+        assert_eq!(resumed.wall_text(), "2 s wall over 2 invocations");
+    }
 }

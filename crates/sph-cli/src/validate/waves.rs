@@ -235,16 +235,16 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     md += &format!(
         "d = 0.9 m, T = 1.2 s, target H = 0.06 m (linear theory L = {:.4} m), piston paddle with \
          the Biésel stroke, sponge over the last wavelength (2.5–3.5 L). Run with the sponge at \
-         dx = {dx} m ({} fluid particles, {} steps, {:.0} s wall) and without it at dx = \
-         {dx_bare} m ({} particles, {:.0} s). First-harmonic fit over t = {:.1}–{:.1} s (with the \
+         dx = {dx} m ({} fluid particles, {} steps, {}) and without it at dx = \
+         {dx_bare} m ({} particles, {}). First-harmonic fit over t = {:.1}–{:.1} s (with the \
          sponge) and {:.1}–{:.1} s (without); `sph-cli waves RUN` prints the same tables for \
          any run.\n\n",
         report.theory_wavelength,
         sum.fluid_particles,
         sum.steps,
-        sum.wall_seconds,
+        sum.wall_text(),
         sum_bare.fluid_particles,
-        sum_bare.wall_seconds,
+        sum_bare.wall_text(),
         report.window.0,
         report.window.1,
         report_bare.window.0,
