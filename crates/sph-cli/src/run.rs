@@ -217,11 +217,7 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
 /// the last one wrote; none when it is missing or unreadable (a killed run
 /// writes none), so that only the time that was recorded is counted.
 fn earlier_totals(dir: &Path) -> EarlierTotals {
-    std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|text| serde_json::from_str::<Summary>(&text).ok())
-        .map(|s| s.earlier_totals())
-        .unwrap_or_default()
+    Summary::read(dir).map_or_else(EarlierTotals::default, |s| s.earlier_totals())
 }
 
 /// Snapshot, index and probe row at the current time.

@@ -17,7 +17,7 @@ fn last_snapshot(dir: &Path) -> hdf5::File {
 }
 
 fn summary(dir: &Path) -> sph_cli::output::summary::Summary {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+    sph_cli::output::summary::Summary::read(dir).expect("a readable summary.json")
 }
 
 fn field(file: &hdf5::File, name: &str) -> Vec<f64> {

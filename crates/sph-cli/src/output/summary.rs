@@ -1,6 +1,7 @@
 //! `summary.json`: what the run did and how fast.
 
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 fn one() -> u32 {
     1
@@ -51,6 +52,13 @@ pub struct Summary {
 }
 
 impl Summary {
+    /// The `summary.json` in the run folder `dir`; none when it is missing
+    /// or unreadable (a killed run writes none).
+    pub fn read(dir: &Path) -> Option<Self> {
+        let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
     /// The wall time for a report: "644 s wall", or "7237 s wall over 2
     /// invocations" for a resumed run.
     pub fn wall_text(&self) -> String {

@@ -160,8 +160,7 @@ impl Runner {
 /// parsed, so fields added since with their defaults still match).
 fn reusable(dir: &Path, case: &Case) -> Option<Summary> {
     let (old, _) = case::load_case_file(&dir.join("case.ron")).ok()?;
-    let summary: Summary =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).ok()?).ok()?;
+    let summary = Summary::read(dir)?;
     (old == *case && summary.exit_state == "completed").then_some(summary)
 }
 
@@ -170,10 +169,7 @@ fn reusable(dir: &Path, case: &Case) -> Option<Summary> {
 /// interrupted one. A failed run is not continued; it would fail again.
 fn resumable(dir: &Path, case: &Case) -> bool {
     let same = case::load_case_file(&dir.join("case.ron")).is_ok_and(|(old, _)| old == *case);
-    let state = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
-        .map(|s| s.exit_state);
+    let state = Summary::read(dir).map(|s| s.exit_state);
     let snapshots = crate::output::snapshot::snapshot_indices(&dir.join("snapshots"));
     same && !snapshots.is_empty() && state.is_none_or(|s| s == "interrupted")
 }
