@@ -2,6 +2,7 @@
 
 use crate::{CellGrid, GridBox, NeighbourError};
 use glam::DVec2;
+use multiversion::multiversion;
 use rayon::prelude::*;
 
 /// Particles per parallel work unit of the list build.
@@ -29,7 +30,17 @@ pub struct NeighbourList {
 #[derive(Debug, Clone, Default)]
 struct BlockList {
     counts: Vec<u32>,
+    /// The block's neighbours are `found[..len]`; the rest is scratch
+    /// space, kept between rebuilds so that it is not zeroed again.
     found: Vec<u32>,
+    len: usize,
+}
+
+impl BlockList {
+    /// The block's neighbours, particle by particle.
+    fn neighbours(&self) -> &[u32] {
+        &self.found[..self.len]
+    }
 }
 
 impl NeighbourList {
@@ -76,17 +87,15 @@ impl NeighbourList {
             .zip(self.blocks.par_iter_mut())
             .enumerate()
             .for_each(|(b, (chunk, block))| {
-                block.counts.clear();
-                block.found.clear();
-                for (k, &pi) in chunk.iter().enumerate() {
-                    let i = (b * BLOCK + k) as u32;
-                    let before = block.found.len();
-                    collect_neighbours(grid, bbox, positions, i, pi, r2_max, &mut block.found);
-                    block.counts.push((block.found.len() - before) as u32);
+                let first = (b * BLOCK) as u32;
+                if bbox.is_periodic() {
+                    collect_block::<true>(grid, positions, first, chunk, r2_max, block);
+                } else {
+                    collect_block::<false>(grid, positions, first, chunk, r2_max, block);
                 }
             });
 
-        let total: usize = self.blocks.iter().map(|b| b.found.len()).sum();
+        let total: usize = self.blocks.iter().map(|b| b.len).sum();
         if total >= u32::MAX as usize {
             return Err(NeighbourError::TooManyParticles(total));
         }
@@ -101,9 +110,9 @@ impl NeighbourList {
         let mut start = 0u32;
         for block in &self.blocks {
             let (o, o_rest) = offsets_rest.split_at_mut(block.counts.len());
-            let (ix, ix_rest) = indices_rest.split_at_mut(block.found.len());
+            let (ix, ix_rest) = indices_rest.split_at_mut(block.len);
             parts.push((o, ix, start));
-            start += block.found.len() as u32;
+            start += block.len as u32;
             (offsets_rest, indices_rest) = (o_rest, ix_rest);
         }
         self.blocks
@@ -115,7 +124,7 @@ impl NeighbourList {
                     running += c;
                     *o = running;
                 }
-                indices.copy_from_slice(&block.found);
+                indices.copy_from_slice(block.neighbours());
             });
         Ok(())
     }
@@ -157,31 +166,55 @@ impl NeighbourList {
     }
 }
 
-#[inline]
-fn collect_neighbours(
+/// The neighbours of the particles `chunk` (`first`, `first + 1`, …) into
+/// `block`. `PERIODIC` is [`GridBox::is_periodic`] of the grid's box: as a
+/// constant it keeps the minimum image out of the candidate loop of a box
+/// without periodicity, where it returns the separation unchanged.
+///
+/// Compiled also for AVX2 and chosen at run time: the grid lookups' `floor`
+/// is an instruction there and a library call on baseline x86-64.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn collect_block<const PERIODIC: bool>(
     grid: &CellGrid,
-    bbox: &GridBox,
     positions: &[DVec2],
-    i: u32,
-    pi: DVec2,
+    first: u32,
+    chunk: &[DVec2],
     r2_max: f64,
-    found: &mut Vec<u32>,
+    block: &mut BlockList,
 ) {
+    let bbox = grid.bbox();
     let sorted = grid.sorted_indices();
-    for range in grid.stencil_ranges(pi).as_slice() {
-        let candidates = &sorted[range.clone()];
-        // Branch-free append: every candidate is written to the next free
-        // slot, which only advances for a neighbour. A data-dependent branch
-        // here is mispredicted for about a third of the candidates.
-        let mut len = found.len();
-        found.resize(len + candidates.len(), 0);
-        for &j in candidates {
-            let d = bbox.min_image(pi - positions[j as usize]);
-            found[len] = j;
-            len += usize::from((j != i) & (d.length_squared() < r2_max));
+    let found = &mut block.found;
+    block.counts.clear();
+    // `found` past `len` is scratch space: it grows when a particle's
+    // candidates might not fit.
+    let mut len = 0;
+    for (i, &pi) in (first..).zip(chunk) {
+        let before = len;
+        for range in grid.stencil_ranges(pi).as_slice() {
+            let candidates = &sorted[range.clone()];
+            if found.len() < len + candidates.len() {
+                found.resize((len + candidates.len()).max(2 * found.len()), 0);
+            }
+            // Branch-free append: every candidate is written to the next
+            // free slot, which only advances for a neighbour. A
+            // data-dependent branch here is mispredicted for about a third
+            // of the candidates.
+            let slots = &mut found[len..len + candidates.len()];
+            let mut n = 0;
+            for &j in candidates {
+                let mut d = pi - positions[j as usize];
+                if PERIODIC {
+                    d = bbox.min_image(d);
+                }
+                slots[n] = j;
+                n += usize::from((j != i) & (d.length_squared() < r2_max));
+            }
+            len += n;
         }
-        found.truncate(len);
+        block.counts.push((len - before) as u32);
     }
+    block.len = len;
 }
 
 /// Tracks how far particles have moved since a neighbour list was built, to
