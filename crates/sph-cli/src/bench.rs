@@ -10,7 +10,7 @@
 use crate::case::{self, Case};
 use anyhow::{Context, Result};
 use serde::Serialize;
-use sph_waves::bodies::fluid::Solver;
+use sph_waves::bodies::fluid::{PhaseTimes, Solver};
 use sph_waves::flume::Flume;
 use std::time::Instant;
 
@@ -36,29 +36,41 @@ pub struct BenchResult {
     pub particle_evaluations_per_second: f64,
     /// Worker threads.
     pub threads: usize,
+    /// The timed steps' wall seconds by phase.
+    pub phase_seconds: PhaseTimes,
+}
+
+/// What [`time_steps`] measured.
+#[derive(Debug, Clone, Copy)]
+pub struct Timed {
+    /// Rate evaluations.
+    pub evaluations: u64,
+    /// Wall seconds.
+    pub wall_seconds: f64,
+    /// Wall seconds by phase.
+    pub phases: PhaseTimes,
 }
 
 /// Steps `solver` `warm_up` times untimed, then `steps` times on the clock.
-/// Returns the timed evaluations and wall seconds.
 pub fn time_steps(
     solver: &mut Solver,
     coupling: &mut Flume,
     warm_up: u64,
     steps: u64,
-) -> Result<(u64, f64)> {
+) -> Result<Timed> {
     for _ in 0..warm_up {
         solver.step(coupling).context("warm-up step")?;
     }
-    let before = solver.clock().evaluations;
+    let (before, phases_before) = (solver.clock().evaluations, solver.phase_times());
     let start = Instant::now();
     for _ in 0..steps {
         solver.step(coupling).context("timed step")?;
     }
-
-    Ok((
-        solver.clock().evaluations - before,
-        start.elapsed().as_secs_f64(),
-    ))
+    Ok(Timed {
+        evaluations: solver.clock().evaluations - before,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        phases: solver.phase_times().since(&phases_before),
+    })
 }
 
 /// Builds `case` and times `steps` steps of it.
@@ -66,7 +78,11 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
     anyhow::ensure!(steps > 0, "--steps must be at least 1");
     let built = case::build(case)?;
     let (mut solver, mut flume) = (built.solver, built.flume);
-    let (evaluations, wall_seconds) = time_steps(&mut solver, &mut flume, WARM_UP, steps)?;
+    let Timed {
+        evaluations,
+        wall_seconds,
+        phases,
+    } = time_steps(&mut solver, &mut flume, WARM_UP, steps)?;
     let fluid_particles = solver.particles().len();
     Ok(BenchResult {
         case: case.name.clone(),
@@ -77,12 +93,13 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
         wall_seconds,
         particle_evaluations_per_second: fluid_particles as f64 * evaluations as f64 / wall_seconds,
         threads: rayon::current_num_threads(),
+        phase_seconds: phases,
     })
 }
 
 /// The result as the lines `sph-cli bench` prints.
 pub fn format_bench(r: &BenchResult) -> String {
-    format!(
+    let mut out = format!(
         "case        {}\nparticles   {} fluid, {} boundary\nsteps       {} ({} evaluations, after {WARM_UP} untimed)\n\
          wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\n",
         r.case,
@@ -93,7 +110,21 @@ pub fn format_bench(r: &BenchResult) -> String {
         r.wall_seconds,
         r.particle_evaluations_per_second,
         r.threads
-    )
+    );
+    out += &format_phases(&r.phase_seconds, r.wall_seconds);
+    out
+}
+
+/// One line a phase, its seconds and share of `wall_seconds`, and the rest.
+pub fn format_phases(phases: &PhaseTimes, wall_seconds: f64) -> String {
+    let share = |s: f64| 100.0 * s / wall_seconds.max(1e-12);
+    let mut out = String::from("phases\n");
+    for (name, s) in phases.named() {
+        out += &format!("  {name:<17}{s:>9.3} s {:>5.1}%\n", share(s));
+    }
+    let rest = wall_seconds - phases.total();
+    out += &format!("  {:<17}{rest:>9.3} s {:>5.1}%\n", "other", share(rest));
+    out
 }
 
 /// The median throughput of repeated runs at one thread count.
@@ -185,6 +216,12 @@ mod tests {
         assert_eq!(r.fluid_particles, 200);
         assert_eq!((r.steps, r.evaluations), (3, 12));
         assert!(r.wall_seconds > 0.0 && r.particle_evaluations_per_second.is_finite());
+        // The phases are parts of the timed steps' wall time.
+        let p = r.phase_seconds;
+        assert!(p.named().iter().all(|&(_, s)| s >= 0.0), "{p:?}");
+        assert!(p.fluid_rates > 0.0 && p.stage_update > 0.0, "{p:?}");
+        assert!(p.total() <= r.wall_seconds, "{p:?} in {} s", r.wall_seconds);
+        assert!(format_bench(&r).contains("fluid rates"));
         assert!(bench(&c, 0).is_err());
     }
 
@@ -198,6 +235,7 @@ mod tests {
             wall_seconds: 1.0,
             particle_evaluations_per_second: rate,
             threads,
+            phase_seconds: PhaseTimes::default(),
         }
     }
 

@@ -402,6 +402,9 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
             summary.particle_evaluations_per_second,
             out.display()
         );
+        if let Some(phases) = &summary.phase_seconds {
+            print!("{}", bench::format_phases(phases, summary.wall_seconds));
+        }
     }
     Ok(())
 }
@@ -414,8 +417,8 @@ fn check(case: &case::Case) -> Result<()> {
     bench::time_steps(&mut solver, &mut flume, 1, 0)?;
     let resident_after = resident_bytes();
     const TIMED: u64 = 3;
-    let (_, seconds) = bench::time_steps(&mut solver, &mut flume, 0, TIMED)?;
-    let step_seconds = seconds / TIMED as f64;
+    let timed = bench::time_steps(&mut solver, &mut flume, 0, TIMED)?;
+    let step_seconds = timed.wall_seconds / TIMED as f64;
     let bodies = &flume.bodies;
     let s = solver.settings();
     let h = s.h();

@@ -125,6 +125,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         neighbour_builds: earlier.neighbour_builds + run.solver.neighbour_builds(),
         timed_steps: Some(timed_steps),
         invocations: earlier.invocations + 1,
+        phase_seconds: earlier.phases_with(run.solver.phase_times()),
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
         exit_state: match (&failure, interrupted) {

@@ -70,6 +70,11 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
     assert_eq!((half.invocations, resumed.invocations), (1, 2));
     assert!(resumed.wall_seconds > half.wall_seconds);
     assert!(resumed.neighbour_builds > half.neighbour_builds);
+    // The phases are summed too, and stay inside the wall time.
+    let (p_half, p_all) = (half.phase_seconds.unwrap(), resumed.phase_seconds.unwrap());
+    assert!(p_all.fluid_rates > p_half.fluid_rates);
+    assert!(p_all.neighbour_search > p_half.neighbour_search);
+    assert!(p_all.total() <= resumed.wall_seconds);
     let rate = 4.0 * whole.steps as f64 * whole.fluid_particles as f64 / resumed.wall_seconds;
     approx::assert_relative_eq!(
         resumed.particle_evaluations_per_second,

@@ -26,6 +26,7 @@ pub mod momentum;
 mod neighbour_lanes;
 mod neighbours;
 mod particles;
+mod phase_times;
 mod rates;
 mod rk4;
 mod settings;
@@ -40,6 +41,7 @@ pub use error::{FluidError, HookError};
 pub use hooks::{Coupling, Stage};
 pub use neighbours::NeighbourCache;
 pub use particles::Particles;
+pub use phase_times::PhaseTimes;
 pub use rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 pub use settings::{
     ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, Shifting, TimeStepLimits,

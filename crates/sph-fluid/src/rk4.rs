@@ -2,11 +2,13 @@
 
 use crate::FluidError;
 use crate::hooks::Coupling;
+use crate::phase_times::seconds_since;
 use crate::rates::{FluidRates, PairInput, pack_particle};
 use crate::solver::Solver;
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// The RK4 stage weights of `k1..k4` in the final combination.
 const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
@@ -54,12 +56,14 @@ impl Solver {
     pub(crate) fn rk4_step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
         let t = self.clock.time;
         let mut b = std::mem::take(&mut self.rk4);
+        let start = Instant::now();
         b.save(
             &self.particles.pos,
             &self.particles.vel,
             &self.particles.rho,
             coupling,
         );
+        self.phases.stage_update += seconds_since(start);
 
         let mut ts = None;
         for stage in 0..4 {
@@ -75,6 +79,7 @@ impl Solver {
             }
             let dt = ts.map_or(0.0, |s| s.dt);
             let w = WEIGHTS[stage];
+            let start = Instant::now();
             if stage < 3 {
                 // Advance to the next stage's state, y0 + a dt k.
                 let a = NODES[stage + 1] * dt;
@@ -86,6 +91,7 @@ impl Solver {
             } else {
                 self.accumulate_and_finish(&mut b, w, dt / 6.0);
             }
+            self.phases.stage_update += seconds_since(start);
         }
         let dt = ts.map_or(0.0, |s| s.dt);
         for k in 0..b.ode.len() {

@@ -2,6 +2,7 @@
 
 use crate::hooks::{Coupling, Stage};
 use crate::neighbours::NeighbourCache;
+use crate::phase_times::{PhaseTimes, seconds_since};
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 use crate::rk4::Rk4Buffers;
 use crate::shepard::{Hydrostatic, ShepardSum, shepard_sums};
@@ -11,6 +12,7 @@ use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait}
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CellGrid, GridBox, NeighbourError};
+use std::time::Instant;
 
 /// Where the run is in time.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -52,6 +54,8 @@ pub struct Solver {
     pub(crate) prepared: Option<f64>,
     /// Positions were handed out mutably and may lie outside a periodic box.
     unwrapped: bool,
+    /// Wall time by phase so far.
+    pub(crate) phases: PhaseTimes,
 }
 
 impl Solver {
@@ -87,6 +91,7 @@ impl Solver {
             shift_scratch: Vec::new(),
             prepared: None,
             unwrapped: false,
+            phases: PhaseTimes::default(),
         })
     }
 
@@ -99,7 +104,9 @@ impl Solver {
             wrap_positions(self.neighbours.bbox(), &mut self.particles);
         }
         if !self.neighbours.is_valid(&self.particles.pos) {
+            let start = Instant::now();
             self.rebuild_sorted(coupling)?;
+            self.phases.neighbour_search += seconds_since(start);
         }
         let ts = self.rk4_step(coupling)?;
         self.clock.step += 1;
@@ -121,9 +128,10 @@ impl Solver {
             self.apply_shifting(a, cap, ts.dt, coupling)?;
         }
         let (t, dt) = (self.clock.time, ts.dt);
-        coupling
-            .after_step(t, dt, &mut self.particles)
-            .map_err(|source| self.hook_error(source))?;
+        let start = Instant::now();
+        let after = coupling.after_step(t, dt, &mut self.particles);
+        self.phases.coupling += seconds_since(start);
+        after.map_err(|source| self.hook_error(source))?;
         self.check_state()?;
         self.last_step = Some(ts);
         Ok(ts)
@@ -154,9 +162,10 @@ impl Solver {
     }
 
     fn rebuild_neighbours(&mut self) -> Result<(), FluidError> {
-        self.neighbours
-            .rebuild(&self.particles.pos)
-            .map_err(|e| self.neighbour_error(e))
+        let start = Instant::now();
+        let built = self.neighbours.rebuild(&self.particles.pos);
+        self.phases.neighbour_search += seconds_since(start);
+        built.map_err(|e| self.neighbour_error(e))
     }
 
     /// One evaluation of all rates at the current (stage) state and time `t`.
@@ -180,6 +189,7 @@ impl Solver {
                 self.rebuild_neighbours()?;
             }
         }
+        let start = Instant::now();
         if prepared.is_none() {
             self.pressure
                 .update(&self.particles, &self.eos, &self.settings);
@@ -192,6 +202,8 @@ impl Solver {
             self.neighbours.bbox(),
             &mut self.rates,
         );
+        self.phases.fluid_rates += seconds_since(start);
+        let start = Instant::now();
         let view = Stage {
             time: t,
             index: stage,
@@ -204,6 +216,7 @@ impl Solver {
             previous_accel: &self.previous_accel,
         };
         let result = coupling.stage_rates(&view, &mut self.rates, ode_rates);
+        self.phases.coupling += seconds_since(start);
         // This evaluation's totals become the next one's `previous_accel` in
         // the stage update that follows (`rk4.rs`), which reads them anyway:
         // a separate copy was one more parallel region an evaluation
@@ -233,6 +246,7 @@ impl Solver {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
+        let start = Instant::now();
         let hydrostatic = match self.settings.density_filter {
             DensityFilter::HydrostaticShepard { .. } => Some(Hydrostatic::of(&self.settings)),
             _ => None,
@@ -255,6 +269,7 @@ impl Solver {
             .zip(sums.par_iter())
             .for_each(|(rho, sum)| *rho = sum.density());
         self.shepard_scratch = sums;
+        self.phases.filters += seconds_since(start);
         Ok(())
     }
 
@@ -268,6 +283,7 @@ impl Solver {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_neighbours()?;
         }
+        let start = Instant::now();
         let h = self.settings.h();
         let mut grad_c = std::mem::take(&mut self.shift_scratch);
         concentration_gradient(
@@ -297,6 +313,7 @@ impl Solver {
                 *p = bbox.wrap(*p + shift)
             });
         self.shift_scratch = grad_c;
+        self.phases.filters += seconds_since(start);
         Ok(())
     }
 
@@ -441,6 +458,11 @@ impl Solver {
     /// How many times the neighbour list was built.
     pub fn neighbour_builds(&self) -> u64 {
         self.neighbours.builds()
+    }
+
+    /// Wall time by phase since the solver was made.
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.phases
     }
 
     /// The fluid's cell grid, brought up to date with the current positions

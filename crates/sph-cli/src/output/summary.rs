@@ -1,6 +1,7 @@
 //! `summary.json`: what the run did and how fast.
 
 use serde::{Deserialize, Serialize};
+use sph_waves::bodies::fluid::PhaseTimes;
 use std::path::Path;
 
 fn one() -> u32 {
@@ -41,6 +42,13 @@ pub struct Summary {
     /// How many invocations of `sph-cli` ran it: 1, plus one a resume.
     #[serde(default = "one")]
     pub invocations: u32,
+    /// The solver's wall seconds by phase (neighbour search, fluid rates,
+    /// coupling, stage update, filters), summed like
+    /// [`Summary::wall_seconds`]; the rest of the wall time is output,
+    /// probes and checks. Absent from older files, and from a run resumed
+    /// from one.
+    #[serde(default)]
+    pub phase_seconds: Option<PhaseTimes>,
     /// Snapshots written.
     pub snapshots: usize,
     /// Threads used.
@@ -77,6 +85,7 @@ impl Summary {
             timed_steps: self.timed_steps.unwrap_or(self.steps),
             neighbour_builds: self.neighbour_builds,
             invocations: self.invocations,
+            phase_seconds: self.phase_seconds,
         }
     }
 }
@@ -93,6 +102,19 @@ pub struct EarlierTotals {
     pub neighbour_builds: u64,
     /// Invocations.
     pub invocations: u32,
+    /// Wall seconds by phase, when the earlier summary had them.
+    pub phase_seconds: Option<PhaseTimes>,
+}
+
+impl EarlierTotals {
+    /// The run's phase totals with this invocation's `phases`: unknown when
+    /// an earlier invocation's are.
+    pub fn phases_with(&self, phases: PhaseTimes) -> Option<PhaseTimes> {
+        match (self.invocations, self.phase_seconds) {
+            (0, _) => Some(phases),
+            (_, earlier) => earlier.map(|e| e.plus(&phases)),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -115,5 +137,20 @@ mod tests {
             ..old
         };
         assert_eq!(resumed.wall_text(), "2 s wall over 2 invocations");
+        // Its phases are unknown, so a run resumed from it has none.
+        assert_eq!(totals.phase_seconds, None);
+        assert_eq!(totals.phases_with(PhaseTimes::default()), None);
+        let phases = PhaseTimes {
+            fluid_rates: 1.5,
+            ..PhaseTimes::default()
+        };
+        let fresh = EarlierTotals::default();
+        assert_eq!(fresh.phases_with(phases), Some(phases));
+        let known = EarlierTotals {
+            invocations: 1,
+            phase_seconds: Some(phases),
+            ..fresh
+        };
+        assert_eq!(known.phases_with(phases).unwrap().fluid_rates, 3.0);
     }
 }
