@@ -44,24 +44,23 @@ impl PhaseTimes {
 
     /// Phase by phase, `self + other` (a resumed run's totals).
     pub fn plus(&self, other: &Self) -> Self {
-        Self {
-            neighbour_search: self.neighbour_search + other.neighbour_search,
-            fluid_rates: self.fluid_rates + other.fluid_rates,
-            coupling: self.coupling + other.coupling,
-            stage_update: self.stage_update + other.stage_update,
-            filters: self.filters + other.filters,
-        }
+        self.combine(other, |a, b| a + b)
     }
 
     /// Phase by phase, `self − earlier`: the time spent since `earlier` was
     /// read from the same solver.
     pub fn since(&self, earlier: &Self) -> Self {
+        self.combine(earlier, |a, b| a - b)
+    }
+
+    /// `f` of each phase of `self` and the same phase of `other`.
+    fn combine(&self, other: &Self, f: impl Fn(f64, f64) -> f64) -> Self {
         Self {
-            neighbour_search: self.neighbour_search - earlier.neighbour_search,
-            fluid_rates: self.fluid_rates - earlier.fluid_rates,
-            coupling: self.coupling - earlier.coupling,
-            stage_update: self.stage_update - earlier.stage_update,
-            filters: self.filters - earlier.filters,
+            neighbour_search: f(self.neighbour_search, other.neighbour_search),
+            fluid_rates: f(self.fluid_rates, other.fluid_rates),
+            coupling: f(self.coupling, other.coupling),
+            stage_update: f(self.stage_update, other.stage_update),
+            filters: f(self.filters, other.filters),
         }
     }
 }

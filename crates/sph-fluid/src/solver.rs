@@ -104,9 +104,7 @@ impl Solver {
             wrap_positions(self.neighbours.bbox(), &mut self.particles);
         }
         if !self.neighbours.is_valid(&self.particles.pos) {
-            let start = Instant::now();
             self.rebuild_sorted(coupling)?;
-            self.phases.neighbour_search += seconds_since(start);
         }
         let ts = self.rk4_step(coupling)?;
         self.clock.step += 1;
@@ -139,6 +137,13 @@ impl Solver {
 
     /// Rebuilds the neighbours and reorders the particles by cell.
     fn rebuild_sorted(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
+        let start = Instant::now();
+        let sorted = self.bin_sort_and_build(coupling);
+        self.phases.neighbour_search += seconds_since(start);
+        sorted
+    }
+
+    fn bin_sort_and_build(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
         // Bin, sort, then build the list once, on the sorted particles.
         self.bin_neighbours()?;
         let perm = self.neighbours.grid().sorting_permutation();
