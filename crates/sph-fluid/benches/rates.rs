@@ -1,11 +1,12 @@
 //! One full fluid rate evaluation (EOS pre-pass, Eq. 3 and Eq. 4 with
 //! artificial pressure and Lo–Shao viscosity) on a 100k-particle periodic
-//! block. `cargo bench -p sph-fluid --bench rates`
+//! block, with the pair loop in `f64` (`fluid_rates`) and in `f32`
+//! (`fluid_rates_f32`). `cargo bench -p sph-fluid --bench rates`
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use sph_fluid::kernels::{DVec2, GridBox};
 use sph_fluid::{
-    FluidRates, FluidSettings, NeighbourCache, Particles, PressureFields, Tait,
+    FluidRates, FluidSettings, NeighbourCache, PairPrecision, Particles, PressureFields, Tait,
     evaluate_fluid_rates,
 };
 use std::hint::black_box;
@@ -33,7 +34,18 @@ fn block(side: usize, settings: &FluidSettings) -> (Particles, GridBox) {
 }
 
 fn bench_rates(c: &mut Criterion) {
-    let settings = FluidSettings::default();
+    for pair_precision in [PairPrecision::F64, PairPrecision::F32] {
+        bench_precision(
+            c,
+            FluidSettings {
+                pair_precision,
+                ..FluidSettings::default()
+            },
+        );
+    }
+}
+
+fn bench_precision(c: &mut Criterion, settings: FluidSettings) {
     let (particles, bbox) = block(316, &settings);
     let n = particles.len();
     let h = settings.h();
@@ -41,7 +53,11 @@ fn bench_rates(c: &mut Criterion) {
     cache.rebuild(&particles.pos).unwrap();
     let eos = Tait::new(settings.rho0, settings.c0, settings.gamma);
 
-    let mut group = c.benchmark_group("fluid_rates");
+    let name = match settings.pair_precision {
+        PairPrecision::F64 => "fluid_rates",
+        PairPrecision::F32 => "fluid_rates_f32",
+    };
+    let mut group = c.benchmark_group(name);
     group.throughput(Throughput::Elements(n as u64));
     group
         .sample_size(20)
@@ -56,7 +72,7 @@ fn bench_rates(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new(format!("{n}"), threads), |b| {
             pool.install(|| {
                 b.iter(|| {
-                    pressure.update(&particles, &eos, &settings);
+                    pressure.update(&particles, &eos, &settings, bbox.min);
                     evaluate_fluid_rates(
                         &settings,
                         black_box(&particles),

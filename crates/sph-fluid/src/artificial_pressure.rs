@@ -45,6 +45,23 @@ pub fn integer_power(mut x: f64, n: u32) -> f64 {
     acc
 }
 
+/// [`artificial_pressure_factor`] in `f32`.
+#[inline]
+pub fn artificial_pressure_factor_f32(w_r: f32, inv_w_dx: f32, n: u32) -> f32 {
+    let (mut x, mut e, mut acc) = (w_r * inv_w_dx, n, 1.0f32);
+    loop {
+        if e & 1 != 0 {
+            acc *= x;
+        }
+        e >>= 1;
+        if e == 0 {
+            break;
+        }
+        x *= x;
+    }
+    acc
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

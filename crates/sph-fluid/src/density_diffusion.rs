@@ -3,7 +3,7 @@
 //! that acts only on the density's departure from hydrostatics (Fourtakas et
 //! al. 2019), so a column at rest is left alone.
 
-use glam::DVec2;
+use glam::{DVec2, Vec2};
 
 /// The hydrostatic density difference `ρ^H_ji = ρ0 [(1 + ρ0 g·r_ji / B)^(1/γ) − 1]`
 /// between particle `j` and particle `i` (Fourtakas et al. 2019, Eq. 14), with
@@ -29,6 +29,30 @@ pub fn density_diffusion_pair(
     volume_j: f64,
 ) -> f64 {
     // r_ji · ∇_i W_ij = −r_ij · ∇_i W_ij ≥ 0.
+    -2.0 * delta_h_c0 * psi_ji * r_ij.dot(grad_w) / r2_plus_eta2 * volume_j
+}
+
+/// [`hydrostatic_density_difference`] in `f32`.
+#[inline]
+pub fn hydrostatic_density_difference_f32(
+    rho0: f32,
+    b: f32,
+    inv_gamma: f32,
+    g_dot_r_ji: f32,
+) -> f32 {
+    rho0 * ((1.0 + rho0 * g_dot_r_ji / b).powf(inv_gamma) - 1.0)
+}
+
+/// [`density_diffusion_pair`] in `f32`.
+#[inline]
+pub fn density_diffusion_pair_f32(
+    delta_h_c0: f32,
+    psi_ji: f32,
+    r_ij: Vec2,
+    r2_plus_eta2: f32,
+    grad_w: Vec2,
+    volume_j: f32,
+) -> f32 {
     -2.0 * delta_h_c0 * psi_ji * r_ij.dot(grad_w) / r2_plus_eta2 * volume_j
 }
 

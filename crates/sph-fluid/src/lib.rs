@@ -28,6 +28,7 @@ mod neighbours;
 mod particles;
 mod phase_times;
 mod rates;
+mod rates_f32;
 mod rk4;
 mod settings;
 pub mod shepard;
@@ -44,8 +45,8 @@ pub use particles::Particles;
 pub use phase_times::PhaseTimes;
 pub use rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 pub use settings::{
-    ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, Shifting, TimeStepLimits,
-    Viscosity,
+    ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, PairPrecision, Shifting,
+    TimeStepLimits, Viscosity,
 };
 pub use solver::{Clock, Solver};
 pub use timestep::{TimeStep, stable_time_step};

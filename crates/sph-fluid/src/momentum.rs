@@ -1,6 +1,6 @@
 //! The pressure part of the momentum equation, the paper's Eq. 4.
 
-use glam::DVec2;
+use glam::{DVec2, Vec2};
 
 /// One neighbour's pressure contribution to `du_i/dt` in Eq. 4:
 /// `−m_j (p_i/ρ_i² + p_j/ρ_j² + R_ij f_ij^n) ∇_i W_ij`.
@@ -17,5 +17,17 @@ pub fn pressure_pair(
     artificial: f64,
     grad_w: DVec2,
 ) -> DVec2 {
+    grad_w * (-m_j * (p_rho2_i + p_rho2_j + artificial))
+}
+
+/// [`pressure_pair`] (Eq. 4) in `f32`.
+#[inline]
+pub fn pressure_pair_f32(
+    m_j: f32,
+    p_rho2_i: f32,
+    p_rho2_j: f32,
+    artificial: f32,
+    grad_w: Vec2,
+) -> Vec2 {
     grad_w * (-m_j * (p_rho2_i + p_rho2_j + artificial))
 }

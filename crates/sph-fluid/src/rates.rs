@@ -9,8 +9,9 @@ use crate::continuity::continuity_pair;
 use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_difference};
 use crate::momentum::pressure_pair;
 use crate::neighbour_lanes::{LANES, LaneGeometry, NeighbourLanes};
+use crate::rates_f32::{PairInput32, evaluate_fluid_rates_f32};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
-use crate::{DensityFilter, FluidSettings, Particles, Tait, Viscosity};
+use crate::{DensityFilter, FluidSettings, PairPrecision, Particles, Tait, Viscosity};
 use glam::DVec2;
 use multiversion::multiversion;
 #[cfg(target_arch = "x86_64")]
@@ -59,17 +60,27 @@ pub struct PairInput {
 pub struct PressureFields {
     /// `p_i` from Eq. 9.
     pub p: Vec<f64>,
-    /// The pair loop's inputs, one per particle.
+    /// The pair loop's inputs, one per particle ([`PairPrecision::F64`];
+    /// empty otherwise).
     pub packed: Vec<PairInput>,
+    /// The same rounded to `f32` ([`PairPrecision::F32`]; empty otherwise).
+    pub packed32: Vec<PairInput32>,
 }
 
 impl PressureFields {
     /// Evaluates the equation of state and the artificial-pressure
-    /// coefficients for every particle and packs the pair loop's inputs.
-    pub fn update(&mut self, particles: &Particles, eos: &Tait, settings: &FluidSettings) {
+    /// coefficients for every particle and packs the pair loop's inputs in
+    /// the settings' precision, `f32` positions taken from `origin` (the
+    /// box's lower corner).
+    pub fn update(
+        &mut self,
+        particles: &Particles,
+        eos: &Tait,
+        settings: &FluidSettings,
+        origin: DVec2,
+    ) {
         let n = particles.len();
         self.p.resize(n, 0.0);
-        self.packed.resize(n, PairInput::default());
         let ap = &settings.artificial_pressure;
         let p_b = settings.background_pressure;
         let (pos, vel, rho, mass) = (
@@ -78,13 +89,30 @@ impl PressureFields {
             &particles.rho,
             &particles.mass,
         );
-        (&mut self.p, &mut self.packed)
-            .into_par_iter()
-            .enumerate()
-            .with_min_len(1024)
-            .for_each(|(i, (p, packed))| {
-                (*p, *packed) = pack_particle(pos[i], vel[i], rho[i], mass[i], eos, ap, p_b);
-            });
+        let pack = |i: usize| pack_particle(pos[i], vel[i], rho[i], mass[i], eos, ap, p_b);
+        match settings.pair_precision {
+            PairPrecision::F64 => {
+                self.packed32.clear();
+                self.packed.resize(n, PairInput::default());
+                (&mut self.p, &mut self.packed)
+                    .into_par_iter()
+                    .enumerate()
+                    .with_min_len(1024)
+                    .for_each(|(i, (p, packed))| (*p, *packed) = pack(i));
+            }
+            PairPrecision::F32 => {
+                self.packed.clear();
+                self.packed32.resize(n, PairInput32::default());
+                (&mut self.p, &mut self.packed32)
+                    .into_par_iter()
+                    .enumerate()
+                    .with_min_len(1024)
+                    .for_each(|(i, (p, packed))| {
+                        let (pressure, input) = pack(i);
+                        (*p, *packed) = (pressure, PairInput32::new(&input, origin));
+                    });
+            }
+        }
     }
 }
 
@@ -141,6 +169,14 @@ pub fn evaluate_fluid_rates(
     bbox: &GridBox,
     rates: &mut FluidRates,
 ) {
+    if settings.pair_precision == PairPrecision::F32 {
+        debug_assert_eq!(
+            pressure.packed32.len(),
+            particles.len(),
+            "PressureFields::update was not called"
+        );
+        return evaluate_fluid_rates_f32(settings, &pressure.packed32, list, bbox, rates);
+    }
     debug_assert_eq!(
         pressure.packed.len(),
         particles.len(),

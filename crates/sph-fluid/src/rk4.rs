@@ -1,9 +1,11 @@
 //! Classical fourth-order Runge–Kutta for the fluid and the coupling together.
 
 use crate::FluidError;
+use crate::PairPrecision;
 use crate::hooks::Coupling;
 use crate::phase_times::seconds_since;
 use crate::rates::{FluidRates, PairInput, pack_particle};
+use crate::rates_f32::PairInput32;
 use crate::solver::Solver;
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
@@ -30,6 +32,20 @@ type StageState<'a> = (
 
 /// One particle's start-of-step state and current rates.
 type StageRates<'a> = (&'a DVec2, &'a DVec2, &'a f64, &'a DVec2, &'a f64);
+
+/// The arrays of [`StageState`], for every particle.
+type StageStates<'a> = (
+    &'a mut [DVec2],
+    &'a mut [DVec2],
+    &'a mut [f64],
+    &'a mut [DVec2],
+    &'a mut [DVec2],
+    &'a mut [f64],
+    &'a mut [DVec2],
+);
+
+/// The arrays of [`StageRates`], for every particle.
+type StageStarts<'a> = (&'a [DVec2], &'a [DVec2], &'a [f64], &'a [DVec2], &'a [f64]);
 
 /// The state at the start of the step and the running weighted sum of the
 /// stage derivatives.
@@ -176,24 +192,37 @@ impl Solver {
             let n = p.mass.len();
             let pf = &mut self.pressure;
             pf.p.resize(n, 0.0);
-            pf.packed.resize(n, PairInput::default());
-            let extra = (&mut pf.p, &mut pf.packed, &p.mass, reference);
-            let (max2, nan) = state
-                .into_par_iter()
-                .zip(start.into_par_iter())
-                .zip(extra.into_par_iter())
-                .with_min_len(1024)
-                .fold(
-                    || (0.0f64, false),
-                    |(max2, nan), ((s, k), (pressure, packed, &mass, &x_ref))| {
-                        let (x, v, rho) = advance(s, k);
-                        (*pressure, *packed) = pack_particle(x, v, rho, mass, eos, ap, p_b);
-                        let d2 = bbox.min_image(x - x_ref).length_squared();
-                        (if d2 > max2 { d2 } else { max2 }, nan | d2.is_nan())
-                    },
-                )
-                .reduce(|| (0.0, false), |x, y| (x.0.max(y.0), x.1 | y.1));
-            self.prepared = Some(if nan { f64::INFINITY } else { max2.sqrt() });
+            let pack = |x, v, rho, mass| pack_particle(x, v, rho, mass, eos, ap, p_b);
+            let measure = |x: DVec2, x_ref: DVec2| bbox.min_image(x - x_ref).length_squared();
+            let stage = StagePass {
+                state,
+                start,
+                mass: &p.mass,
+                reference,
+            };
+            let max2 = match settings.pair_precision {
+                PairPrecision::F64 => {
+                    pf.packed32.clear();
+                    pf.packed.resize(n, PairInput::default());
+                    stage.run(&advance, &mut pf.p, &mut pf.packed, pack, measure)
+                }
+                PairPrecision::F32 => {
+                    pf.packed.clear();
+                    pf.packed32.resize(n, PairInput32::default());
+                    let origin = bbox.min;
+                    stage.run(
+                        &advance,
+                        &mut pf.p,
+                        &mut pf.packed32,
+                        |x, v, rho, mass| {
+                            let (p, input) = pack(x, v, rho, mass);
+                            (p, PairInput32::new(&input, origin))
+                        },
+                        measure,
+                    )
+                }
+            };
+            self.prepared = Some(max2.sqrt());
         }
         b.accumulate_ode(w, first);
     }
@@ -231,7 +260,6 @@ impl Solver {
 /// What a stage update walks, particle by particle: the state and running
 /// sums it writes with the copy of the stage's accelerations (`prev`, sized
 /// here), and the start-of-step state and stage rates it reads.
-#[allow(clippy::type_complexity)]
 fn stage_arrays<'a>(
     pos: &'a mut [DVec2],
     vel: &'a mut [DVec2],
@@ -239,18 +267,7 @@ fn stage_arrays<'a>(
     prev: &'a mut Vec<DVec2>,
     b: &'a mut Rk4Buffers,
     r: &'a FluidRates,
-) -> (
-    (
-        &'a mut [DVec2],
-        &'a mut [DVec2],
-        &'a mut [f64],
-        &'a mut [DVec2],
-        &'a mut [DVec2],
-        &'a mut [f64],
-        &'a mut [DVec2],
-    ),
-    (&'a [DVec2], &'a [DVec2], &'a [f64], &'a [DVec2], &'a [f64]),
-) {
+) -> (StageStates<'a>, StageStarts<'a>) {
     prev.resize(pos.len(), DVec2::ZERO);
     (
         (
@@ -264,6 +281,46 @@ fn stage_arrays<'a>(
         ),
         (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho),
     )
+}
+
+/// A stage update that also packs the pair loop's inputs for the new state
+/// (into `f64` or `f32` inputs, `T`) and measures the largest squared
+/// displacement since the neighbour build (infinite when one is NaN).
+struct StagePass<'a> {
+    state: StageStates<'a>,
+    start: StageStarts<'a>,
+    mass: &'a [f64],
+    reference: &'a [DVec2],
+}
+
+impl StagePass<'_> {
+    fn run<T: Send>(
+        self,
+        advance: &(impl Fn(StageState<'_>, StageRates<'_>) -> (DVec2, DVec2, f64) + Sync),
+        pressure: &mut [f64],
+        packed: &mut [T],
+        pack: impl Fn(DVec2, DVec2, f64, f64) -> (f64, T) + Sync,
+        measure: impl Fn(DVec2, DVec2) -> f64 + Sync,
+    ) -> f64 {
+        let extra = (pressure, packed, self.mass, self.reference);
+        let (max2, nan) = self
+            .state
+            .into_par_iter()
+            .zip(self.start.into_par_iter())
+            .zip(extra.into_par_iter())
+            .with_min_len(1024)
+            .fold(
+                || (0.0f64, false),
+                |(max2, nan), ((s, k), (pressure, packed, &mass, &x_ref))| {
+                    let (x, v, rho) = advance(s, k);
+                    (*pressure, *packed) = pack(x, v, rho, mass);
+                    let d2 = measure(x, x_ref);
+                    (if d2 > max2 { d2 } else { max2 }, nan | d2.is_nan())
+                },
+            )
+            .reduce(|| (0.0, false), |x, y| (x.0.max(y.0), x.1 | y.1));
+        if nan { f64::INFINITY } else { max2 }
+    }
 }
 
 impl Rk4Buffers {
@@ -316,11 +373,17 @@ mod tests {
     /// and the largest displacement since the neighbour build.
     #[test]
     fn the_fused_stage_update_matches_the_separate_passes() {
-        let settings = FluidSettings {
-            dx: 0.01,
-            c0: 20.0,
-            ..FluidSettings::default()
-        };
+        for pair_precision in [PairPrecision::F64, PairPrecision::F32] {
+            fused_stage_update_matches_the_separate_passes(FluidSettings {
+                dx: 0.01,
+                c0: 20.0,
+                pair_precision,
+                ..FluidSettings::default()
+            });
+        }
+    }
+
+    fn fused_stage_update_matches_the_separate_passes(settings: FluidSettings) {
         let pos = crate::analytic::square_lattice(12, settings.dx);
         let vel = (0..pos.len())
             .map(|k| DVec2::new((0.37 * k as f64).sin(), (0.91 * k as f64).cos()))
@@ -346,9 +409,15 @@ mod tests {
             .expect("the update prepares the next evaluation");
 
         let mut separate = PressureFields::default();
-        separate.update(&solver.particles, &solver.eos, &solver.settings);
+        separate.update(&solver.particles, &solver.eos, &solver.settings, bbox.min);
         assert_eq!(separate.p, solver.pressure.p);
         assert_eq!(separate.packed, solver.pressure.packed);
+        assert_eq!(separate.packed32, solver.pressure.packed32);
+        let filled = match solver.settings.pair_precision {
+            PairPrecision::F64 => separate.packed.len(),
+            PairPrecision::F32 => separate.packed32.len(),
+        };
+        assert_eq!(filled, solver.particles.len());
         let moved = solver.neighbours.max_displacement(&solver.particles.pos);
         assert!(moved > 0.0, "the particles must have moved");
         assert_eq!(prepared, moved);

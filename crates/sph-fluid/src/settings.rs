@@ -50,6 +50,10 @@ pub struct FluidSettings {
     /// radius `2h + skin` serves every stage until some particle has moved
     /// `skin/2`.
     pub neighbour_skin_over_h: f64,
+    /// The floating-point precision of the fluid's pair loop (Eq. 3–4 and
+    /// the viscous term): `F64` (the default) or `F32`, faster on CPUs
+    /// without AVX-512 (docs/performance.md, step 15).
+    pub pair_precision: PairPrecision,
 }
 
 impl Default for FluidSettings {
@@ -71,6 +75,7 @@ impl Default for FluidSettings {
             integrator: IntegratorKind::Rk4,
             time_step: TimeStepLimits::default(),
             neighbour_skin_over_h: 0.2,
+            pair_precision: PairPrecision::F64,
         }
     }
 }
@@ -315,6 +320,29 @@ pub enum Shifting {
         #[serde(default)]
         max_shift_over_dx: Option<f64>,
     },
+}
+
+/// The precision of the fluid's pair arithmetic.
+///
+/// ```ron
+/// pair_precision: F32
+/// ```
+///
+/// With `F32` the pair loop reads each particle's inputs rounded to `f32`
+/// (positions relative to the domain's lower corner) and sums each
+/// neighbour's terms in `f32`; the per-particle totals, the time
+/// integration, the equation of state and the bodies stay `f64`. Rounding
+/// a position to `f32` moves a particle by at most 6e-8 of its distance
+/// from the corner, far below its spacing in any practical case, and every
+/// pair sees the same rounded positions, so Newton's third law holds pair
+/// by pair as before.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum PairPrecision {
+    /// Double precision throughout (the default).
+    #[default]
+    F64,
+    /// Single precision for the pair loop only.
+    F32,
 }
 
 /// The time integrator.

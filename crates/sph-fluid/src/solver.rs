@@ -196,8 +196,9 @@ impl Solver {
         }
         let start = Instant::now();
         if prepared.is_none() {
+            let origin = self.neighbours.bbox().min;
             self.pressure
-                .update(&self.particles, &self.eos, &self.settings);
+                .update(&self.particles, &self.eos, &self.settings, origin);
         }
         evaluate_fluid_rates(
             &self.settings,

@@ -1,6 +1,6 @@
 //! The viscous term of Eq. 4: Lo & Shao (Eq. 10), or Monaghan's artificial viscosity.
 
-use glam::DVec2;
+use glam::{DVec2, Vec2};
 
 /// What a viscous model needs to know about a pair `i, j`.
 #[derive(Debug, Clone, Copy)]
@@ -21,6 +21,23 @@ pub struct ViscousPair {
     pub grad_w: DVec2,
 }
 
+/// [`ViscousPair`] in `f32`, for the single-precision pair loop.
+#[derive(Debug, Clone, Copy)]
+pub struct ViscousPair32 {
+    /// Mass of `j`.
+    pub m_j: f32,
+    /// Density of `i`.
+    pub rho_i: f32,
+    /// Density of `j`.
+    pub rho_j: f32,
+    /// `r_ij = r_i − r_j`.
+    pub r_ij: Vec2,
+    /// `u_ij = u_i − u_j`.
+    pub u_ij: Vec2,
+    /// `∇_i W_ij`.
+    pub grad_w: Vec2,
+}
+
 /// A viscous acceleration law, evaluated pair by pair. Implementations are
 /// small `Copy` values, so the evaluation loop is generic over them.
 pub trait ViscousTerm: Copy + Send + Sync {
@@ -32,6 +49,12 @@ pub trait ViscousTerm: Copy + Send + Sync {
     /// `j`'s contribution to the viscous acceleration of `i`, given
     /// `inv_denominator = 1/denominator(ρ_i, ρ_j, r²)`.
     fn pair_with_inverse(&self, pair: &ViscousPair, inv_denominator: f64) -> DVec2;
+
+    /// [`ViscousTerm::denominator`] in `f32`.
+    fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32;
+
+    /// [`ViscousTerm::pair_with_inverse`] in `f32`.
+    fn pair_with_inverse_f32(&self, pair: &ViscousPair32, inv_denominator: f32) -> Vec2;
 
     /// `j`'s contribution to the viscous acceleration of `i`.
     #[inline]
@@ -74,6 +97,20 @@ impl ViscousTerm for LoShao {
         let mu_i = p.rho_i * self.nu;
         let mu_j = p.rho_j * self.nu;
         let coeff = p.m_j * 4.0 * (mu_i + mu_j) * p.r_ij.dot(p.grad_w) * inv_denominator;
+        p.u_ij * coeff
+    }
+    #[inline]
+    fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32 {
+        let rho_sum = rho_i + rho_j;
+        rho_sum * rho_sum * (r2 + self.eta2 as f32)
+    }
+
+    /// Eq. 10 in `f32`.
+    #[inline]
+    fn pair_with_inverse_f32(&self, p: &ViscousPair32, inv_denominator: f32) -> Vec2 {
+        let nu = self.nu as f32;
+        let coeff =
+            p.m_j * 4.0 * (p.rho_i * nu + p.rho_j * nu) * p.r_ij.dot(p.grad_w) * inv_denominator;
         p.u_ij * coeff
     }
 }
@@ -119,6 +156,19 @@ impl ViscousTerm for ArtificialViscosity {
             return DVec2::ZERO;
         }
         let pi_ij = -self.alpha * self.c0 * self.h * ur * inv_denominator;
+        p.grad_w * (-p.m_j * pi_ij)
+    }
+    #[inline]
+    fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32 {
+        (r2 + self.eta2 as f32) * (0.5 * (rho_i + rho_j))
+    }
+
+    #[inline]
+    fn pair_with_inverse_f32(&self, p: &ViscousPair32, inv_denominator: f32) -> Vec2 {
+        let ur = p.u_ij.dot(p.r_ij);
+        let pi_ij = -((self.alpha * self.c0 * self.h) as f32) * ur * inv_denominator;
+        // A select rather than an early return, so the lane loop stays branch-free.
+        let pi_ij = if ur < 0.0 { pi_ij } else { 0.0 };
         p.grad_w * (-p.m_j * pi_ij)
     }
 }

@@ -3,7 +3,7 @@
 mod common;
 
 use sph_fluid::kernels::{DVec2, GridBox};
-use sph_fluid::{FluidSettings, Particles, Solver};
+use sph_fluid::{FluidSettings, PairPrecision, Particles, Solver};
 
 /// A jittered 24 × 24 block with random velocities of order 1 m/s.
 fn random_block(settings: &FluidSettings) -> Particles {
@@ -44,7 +44,25 @@ fn settings() -> FluidSettings {
 /// term (a one-sided kernel, a missing reaction) would show at 1e-3 or more.
 #[test]
 fn linear_momentum_is_conserved_to_rounding() {
-    let settings = settings();
+    momentum_drift_is_below(settings(), 1e-12);
+}
+
+/// The same with the pair loop in `f32` ([`PairPrecision::F32`]): a pair's
+/// two forces are then equal and opposite only to `f32` rounding (each
+/// evaluated in its own order, about 1e-7 of a term), and these residues
+/// add up with random signs: measured 2e-10 of Σ m|u| after the 100 steps.
+/// 1e-8 leaves a factor 50 for other seeds and CPUs and still catches any
+/// asymmetric term, which shows at 1e-3.
+#[test]
+fn linear_momentum_is_conserved_to_single_precision_with_f32_pairs() {
+    let s = FluidSettings {
+        pair_precision: PairPrecision::F32,
+        ..settings()
+    };
+    momentum_drift_is_below(s, 1e-8);
+}
+
+fn momentum_drift_is_below(settings: FluidSettings, bound: f64) {
     let particles = random_block(&settings);
     let scale: f64 = particles
         .mass
@@ -64,7 +82,7 @@ fn linear_momentum_is_conserved_to_rounding() {
         drift / scale
     );
     assert!(
-        drift < 1e-12 * scale,
+        drift < bound * scale,
         "momentum drifted by {drift:e} (scale {scale:e})"
     );
     let mass: f64 = solver.particles().total_mass();

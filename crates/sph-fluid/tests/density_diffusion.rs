@@ -129,6 +129,7 @@ fn the_hydrostatic_correction_leaves_a_column_at_rest_alone() {
         &particles,
         &Tait::new(rho0, settings.c0, settings.gamma),
         &settings,
+        bbox.min,
     );
     let mut rates = sph_fluid::FluidRates::default();
     evaluate_fluid_rates(

@@ -2,13 +2,24 @@
 //! initial velocity (−100x, +100y) m/s and no gravity stretches into an
 //! ellipse whose semi-axes follow an ODE (incompressible, inviscid theory).
 
-use sph_fluid::FluidSettings;
 use sph_fluid::analytic::EllipticalDrop;
 use sph_fluid::kernels::DVec2;
+use sph_fluid::{FluidSettings, PairPrecision};
 
 #[test]
 fn elliptical_drop_semi_axes_match_theory_within_one_percent() {
+    drop_matches_theory(PairPrecision::F64);
+}
+
+/// The same drop, with the same tolerance, with the pair loop in `f32`.
+#[test]
+fn elliptical_drop_matches_theory_with_f32_pairs() {
+    drop_matches_theory(PairPrecision::F32);
+}
+
+fn drop_matches_theory(pair_precision: PairPrecision) {
     let settings = FluidSettings {
+        pair_precision,
         dx: 0.04,
         // The drop stretches 2:1, so the particle spacing along y grows to
         // 2 dx. With the paper's h = 1.33 dx that is 1.5 h at t = 0.008 s and the
@@ -28,7 +39,7 @@ fn elliptical_drop_semi_axes_match_theory_within_one_percent() {
         .clone();
     let ((err_a, err_b), solver) = drop.run(settings, 0.008).unwrap();
     println!(
-        "t = {:.5} s, {} steps: semi-axis errors a {:.3}%, b {:.3}%",
+        "{pair_precision:?}: t = {:.5} s, {} steps: semi-axis errors a {:.3}%, b {:.3}%",
         solver.clock().time,
         solver.clock().step,
         100.0 * err_a,

@@ -38,6 +38,7 @@ trait Radial {
     fn w(&self, r: f64) -> f64;
     fn dw(&self, r: f64) -> f64;
     fn wdw(&self, r: f64) -> (f64, f64);
+    fn wdw32(&self, r: f32) -> (f32, f32);
     fn support(&self) -> f64;
 }
 
@@ -50,6 +51,9 @@ impl<K: Kernel> Radial for K {
     }
     fn wdw(&self, r: f64) -> (f64, f64) {
         self.value_and_derivative(r)
+    }
+    fn wdw32(&self, r: f32) -> (f32, f32) {
+        self.value_and_derivative_f32(r)
     }
     fn support(&self) -> f64 {
         self.support_radius()
@@ -162,6 +166,35 @@ fn kernels_are_non_negative_with_support_exactly_two_h() {
             assert_eq!(dw(r), 0.0, "{name}: W'({r}) ≠ 0 beyond 2h");
             assert_eq!(k.wdw(r), (0.0, 0.0), "{name}: fused (W, W')({r}) ≠ 0");
         }
+    }
+}
+
+/// The `f32` form is the `f64` one to single-precision rounding: both
+/// evaluated at the same (`f32`) radius, `W` within 1e-6 W(0) and `W′`
+/// within 1e-6 max|W′|. The polynomial takes about ten roundings of at most
+/// half an `f32` ulp (6e-8) of its largest term each, so 1e-6 is a little
+/// above the worst case; a wrong coefficient or piece is off by 1e-2 or more.
+/// Beyond the support both are exactly zero, as the pair loop needs.
+#[test]
+fn f32_forms_equal_the_f64_ones_to_rounding() {
+    for (name, k) in kernels() {
+        let w0 = k.w(0.0);
+        let dw_max = (0..=4000)
+            .map(|n| k.dw(k.support() * n as f64 / 4000.0).abs())
+            .fold(0.0, f64::max);
+        let mut worst = (0.0f64, 0.0f64);
+        for n in 0..=5000 {
+            let r = (1.25 * k.support() * n as f64 / 5000.0) as f32;
+            let (w, dw) = k.wdw(f64::from(r));
+            let (w32, dw32) = k.wdw32(r);
+            worst.0 = worst.0.max((f64::from(w32) - w).abs() / w0);
+            worst.1 = worst.1.max((f64::from(dw32) - dw).abs() / dw_max);
+            if f64::from(r) >= k.support() {
+                assert_eq!((w32, dw32), (0.0, 0.0), "{name}: f32 form at {r}");
+            }
+        }
+        assert!(worst.0 < 1e-6 && worst.1 < 1e-6, "{name}: {worst:?}");
+        eprintln!("{name}: worst f32 error {worst:?}");
     }
 }
 

@@ -1,0 +1,354 @@
+//! The fluid pair loop in single precision ([`PairPrecision::F32`]): Eq. 3
+//! and Eq. 4 as in `rates.rs`, with each neighbour's terms in `f32`.
+//!
+//! On AVX2 an `f32` register holds eight lanes where an `f64` one holds
+//! four, a particle's inputs fit 32 bytes instead of 64, and the lane loop's
+//! temporaries fit the sixteen registers without spilling
+//! (docs/performance.md, steps 13 and 15).
+//!
+//! [`PairPrecision::F32`]: crate::PairPrecision::F32
+
+// Lane loops index several arrays by the lane number `l`, as in `rates.rs`.
+#![allow(clippy::needless_range_loop)]
+
+use crate::artificial_pressure::artificial_pressure_factor_f32;
+use crate::continuity::continuity_pair_f32;
+use crate::density_diffusion::{density_diffusion_pair_f32, hydrostatic_density_difference_f32};
+use crate::momentum::pressure_pair_f32;
+use crate::rates::{FluidRates, PairInput};
+use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair32, ViscousTerm};
+use crate::{DensityFilter, FluidSettings, Viscosity};
+use glam::{DVec2, Vec2};
+use multiversion::multiversion;
+use rayon::prelude::*;
+use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
+
+/// Neighbours evaluated together: eight `f32` fill an AVX2 register.
+const LANES: usize = 8;
+
+/// Below this separation a pair counts as `r = 0` in the shared division
+/// `1/(r d)`: far below any particle spacing, and high enough that `1/(r d)`
+/// stays finite in `f32` for every denominator `d` above 1e-26.
+const R_FLOOR: f32 = 1e-12;
+
+/// [`PairInput`] rounded to `f32`, with the position relative to the
+/// domain's lower corner: 32 bytes, one AVX2 register.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct PairInput32 {
+    /// Position relative to the domain's lower corner, x.
+    pub x: f32,
+    /// Position relative to the domain's lower corner, y.
+    pub y: f32,
+    /// Velocity x.
+    pub vx: f32,
+    /// Velocity y.
+    pub vy: f32,
+    /// Density.
+    pub rho: f32,
+    /// Mass.
+    pub mass: f32,
+    /// `(p + p_b)/ρ²`.
+    pub p_rho2: f32,
+    /// `R` of the artificial pressure.
+    pub r_art: f32,
+}
+
+impl PairInput32 {
+    /// `input` rounded to `f32`, its position taken from `origin`.
+    #[inline]
+    pub fn new(input: &PairInput, origin: DVec2) -> Self {
+        let rel = input.pos - origin;
+        Self {
+            x: rel.x as f32,
+            y: rel.y as f32,
+            vx: input.vel.x as f32,
+            vy: input.vel.y as f32,
+            rho: input.rho as f32,
+            mass: input.mass as f32,
+            p_rho2: input.p_rho2 as f32,
+            r_art: input.r_art as f32,
+        }
+    }
+}
+
+/// Constants of one evaluation, shared by all pairs, in `f32`.
+#[derive(Debug, Clone, Copy)]
+struct Constants {
+    gravity: DVec2,
+    gravity32: Vec2,
+    artificial: bool,
+    n: u32,
+    inv_w_dx: f32,
+    /// `δ h c0`; 0 when δ-SPH is off.
+    delta_h_c0: f32,
+    rho0: f32,
+    tait_b: f32,
+    inv_gamma: f32,
+    /// `η² = 0.01 h²` of the δ-SPH term.
+    eta2: f32,
+    /// The box's side lengths, for the minimum image.
+    size: Vec2,
+    periodic_x: bool,
+    periodic_y: bool,
+}
+
+/// What the loop reads: the packed particles and their neighbours.
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    packed: &'a [PairInput32],
+    list: &'a NeighbourList,
+}
+
+/// Eq. 3 and Eq. 4 (with gravity) for every particle into `rates`, from
+/// the inputs packed by [`PairInput32::new`] with `bbox.min` as the origin.
+/// The kernel, viscosity, exponent and periodicity are dispatched once, as
+/// in `rates.rs`.
+pub(crate) fn evaluate_fluid_rates_f32(
+    settings: &FluidSettings,
+    packed: &[PairInput32],
+    list: &NeighbourList,
+    bbox: &GridBox,
+    rates: &mut FluidRates,
+) {
+    let inputs = Inputs { packed, list };
+    let h = settings.h();
+    match settings.kernel {
+        KernelKind::CubicSpline => {
+            with_viscosity(CubicSpline::new(h), settings, bbox, inputs, rates)
+        }
+        KernelKind::WendlandC2 => with_viscosity(WendlandC2::new(h), settings, bbox, inputs, rates),
+    }
+}
+
+fn with_viscosity<K: Kernel>(
+    kernel: K,
+    settings: &FluidSettings,
+    bbox: &GridBox,
+    inputs: Inputs<'_>,
+    rates: &mut FluidRates,
+) {
+    let h = settings.h();
+    let c = Constants {
+        gravity: settings.gravity,
+        gravity32: settings.gravity.as_vec2(),
+        artificial: settings.artificial_pressure.enabled,
+        n: settings.artificial_pressure.n.unsigned_abs(),
+        inv_w_dx: (1.0 / kernel.value(settings.dx)) as f32,
+        delta_h_c0: match settings.density_filter {
+            DensityFilter::DeltaSph { delta } => (delta * h * settings.c0) as f32,
+            _ => 0.0,
+        },
+        rho0: settings.rho0 as f32,
+        tait_b: settings.tait_b() as f32,
+        inv_gamma: (1.0 / settings.gamma) as f32,
+        eta2: (0.01 * h * h) as f32,
+        size: bbox.size().as_vec2(),
+        periodic_x: bbox.periodic_x,
+        periodic_y: bbox.periodic_y,
+    };
+    match settings.viscosity {
+        Viscosity::LoShao { eta_over_h } => {
+            let visc = LoShao::new(settings.nu, eta_over_h, h);
+            with_exponent(kernel, visc, c, inputs, rates)
+        }
+        Viscosity::Artificial { alpha } => {
+            let visc = ArtificialViscosity::new(alpha, settings.c0, h);
+            with_exponent(kernel, visc, c, inputs, rates)
+        }
+    }
+}
+
+/// `n = 4`, the paper's exponent, gets a loop of its own.
+fn with_exponent<K: Kernel, V: ViscousTerm>(
+    kernel: K,
+    visc: V,
+    c: Constants,
+    inputs: Inputs<'_>,
+    rates: &mut FluidRates,
+) {
+    let periodic = c.periodic_x || c.periodic_y;
+    match (c.n == 4, periodic) {
+        (true, false) => pair_loop::<K, V, 4, false>(kernel, visc, c, inputs, rates),
+        (true, true) => pair_loop::<K, V, 4, true>(kernel, visc, c, inputs, rates),
+        (false, false) => pair_loop::<K, V, 0, false>(kernel, visc, c, inputs, rates),
+        (false, true) => pair_loop::<K, V, 0, true>(kernel, visc, c, inputs, rates),
+    }
+}
+
+/// The particles in blocks, one [`rates_of_block`] call each.
+fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
+    kernel: K,
+    visc: V,
+    c: Constants,
+    inputs: Inputs<'_>,
+    rates: &mut FluidRates,
+) {
+    const BLOCK: usize = 256;
+    rates.resize(inputs.packed.len());
+    rates
+        .dvel
+        .par_chunks_mut(BLOCK)
+        .zip(rates.drho.par_chunks_mut(BLOCK))
+        .enumerate()
+        .for_each(|(k, (dvel, drho))| {
+            let (first, c) = (k * BLOCK, &c);
+            if c.delta_h_c0 > 0.0 {
+                rates_of_block::<K, V, N, PERIODIC, true>(
+                    kernel, visc, c, inputs, first, dvel, drho,
+                )
+            } else {
+                rates_of_block::<K, V, N, PERIODIC, false>(
+                    kernel, visc, c, inputs, first, dvel, drho,
+                )
+            }
+        });
+}
+
+/// Up to [`LANES`] neighbours' inputs, structure-of-arrays; lanes past the
+/// chunk's end hold particle `own` itself, a self-pair that adds nothing.
+struct Lanes {
+    x: [f32; LANES],
+    y: [f32; LANES],
+    vx: [f32; LANES],
+    vy: [f32; LANES],
+    rho: [f32; LANES],
+    mass: [f32; LANES],
+    p_rho2: [f32; LANES],
+    r_art: [f32; LANES],
+}
+
+impl Lanes {
+    #[inline(always)]
+    fn gather(packed: &[PairInput32], chunk: &[u32], own: u32) -> Self {
+        let idx: [u32; LANES] = match <&[u32; LANES]>::try_from(chunk) {
+            Ok(full) => *full,
+            Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
+        };
+        // Valid indices are unchanged; the clamp drops the bounds checks.
+        let last = packed.len() - 1;
+        let p: [&PairInput32; LANES] =
+            std::array::from_fn(|l| &packed[(idx[l] as usize).min(last)]);
+        Self {
+            x: std::array::from_fn(|l| p[l].x),
+            y: std::array::from_fn(|l| p[l].y),
+            vx: std::array::from_fn(|l| p[l].vx),
+            vy: std::array::from_fn(|l| p[l].vy),
+            rho: std::array::from_fn(|l| p[l].rho),
+            mass: std::array::from_fn(|l| p[l].mass),
+            p_rho2: std::array::from_fn(|l| p[l].p_rho2),
+            r_art: std::array::from_fn(|l| p[l].r_art),
+        }
+    }
+}
+
+/// `d − L` or `d + L` where `d` is more than half a period `L` (both
+/// positions wrapped into the box), as [`GridBox::min_image_wrapped`].
+#[inline(always)]
+fn shift_once(d: f32, l: f32) -> f32 {
+    let half = 0.5 * l;
+    let shift = if d > half {
+        l
+    } else if d < -half {
+        -l
+    } else {
+        0.0
+    };
+    d - shift
+}
+
+/// Eq. 3 and Eq. 4 for the particles `first..first + dvel.len()`, in
+/// `f32` per pair, with the same branch-free lanes as the `f64` loop
+/// (`rates.rs`), and `DELTA` whether the δ-SPH term is on. Everything is
+/// one lane loop, so that its temporaries stay in registers. Each lane keeps its own `f32` partial sums (a few
+/// neighbours each), added up in `f64` at the end.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn rates_of_block<
+    K: Kernel,
+    V: ViscousTerm,
+    const N: u32,
+    const PERIODIC: bool,
+    const DELTA: bool,
+>(
+    kernel: K,
+    visc: V,
+    c: &Constants,
+    inputs: Inputs<'_>,
+    first: usize,
+    dvel: &mut [DVec2],
+    drho: &mut [f64],
+) {
+    let Inputs { packed, list } = inputs;
+    for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
+        let i = first + k;
+        let a = packed[i];
+        let mut acc_x = [0.0f32; LANES];
+        let mut acc_y = [0.0f32; LANES];
+        let mut acc_rho = [0.0f32; LANES];
+        for chunk in list.neighbours(i).chunks(LANES) {
+            let b = Lanes::gather(packed, chunk, i as u32);
+            for l in 0..LANES {
+                let mut r_ij = Vec2::new(a.x - b.x[l], a.y - b.y[l]);
+                if PERIODIC {
+                    if c.periodic_x {
+                        r_ij.x = shift_once(r_ij.x, c.size.x);
+                    }
+                    if c.periodic_y {
+                        r_ij.y = shift_once(r_ij.y, c.size.y);
+                    }
+                }
+                let r2 = r_ij.length_squared();
+                let r = r2.sqrt();
+                let (w, dw) = kernel.value_and_derivative_f32(r);
+                // One division for 1/r and 1/d, as in `LaneGeometry::new`.
+                let d = visc.denominator_f32(a.rho, b.rho[l], r2);
+                let inv_rd = 1.0 / (r.max(R_FLOOR) * d);
+                let f = if r > 0.0 { dw * (inv_rd * d) } else { 0.0 };
+                let grad_w = r_ij * f;
+                let inv_d = inv_rd * r;
+                let artificial = if c.artificial {
+                    let n = if N > 0 { N } else { c.n };
+                    (a.r_art + b.r_art[l]) * artificial_pressure_factor_f32(w, c.inv_w_dx, n)
+                } else {
+                    0.0
+                };
+                let u_ij = Vec2::new(a.vx - b.vx[l], a.vy - b.vy[l]);
+                let m_j = b.mass[l];
+                let acc = pressure_pair_f32(m_j, a.p_rho2, b.p_rho2[l], artificial, grad_w)
+                    + visc.pair_with_inverse_f32(
+                        &ViscousPair32 {
+                            m_j,
+                            rho_i: a.rho,
+                            rho_j: b.rho[l],
+                            r_ij,
+                            u_ij,
+                            grad_w,
+                        },
+                        inv_d,
+                    );
+                acc_x[l] += acc.x;
+                acc_y[l] += acc.y;
+                acc_rho[l] += continuity_pair_f32(m_j, u_ij, grad_w);
+                if DELTA {
+                    let rho_h = hydrostatic_density_difference_f32(
+                        c.rho0,
+                        c.tait_b,
+                        c.inv_gamma,
+                        -c.gravity32.dot(r_ij),
+                    );
+                    acc_rho[l] += density_diffusion_pair_f32(
+                        c.delta_h_c0,
+                        b.rho[l] - a.rho - rho_h,
+                        r_ij,
+                        r2 + c.eta2,
+                        grad_w,
+                        m_j / b.rho[l],
+                    );
+                }
+            }
+        }
+        let sum = |v: [f32; LANES]| v.iter().map(|&x| f64::from(x)).sum::<f64>();
+        *dvel = DVec2::new(sum(acc_x), sum(acc_y)) + c.gravity;
+        *drho = sum(acc_rho);
+    }
+}
