@@ -5,10 +5,13 @@
 //! fluid_validation taylor-green SIDE SHIFT_A [NU]  # SHIFT_A = 0 for none; NU = 0.01 (Re 100)
 //! fluid_validation drop DX H_OVER_DX
 //! ```
+//!
+//! `PAIR_PRECISION=F32` in the environment runs the pair loop in `f32`
+//! (`FluidSettings::pair_precision`), to compare the two precisions.
 
 use sph_fluid::analytic::{EllipticalDrop, TaylorGreen};
 use sph_fluid::kernels::DVec2;
-use sph_fluid::{FluidSettings, Shifting};
+use sph_fluid::{FluidSettings, PairPrecision, Shifting};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -19,8 +22,18 @@ fn arg<T: std::str::FromStr>(args: &[String], i: usize, name: &str) -> Result<T,
         .map_err(|_| format!("argument {name} = {:?} is not a number", args[i]))
 }
 
+/// `PAIR_PRECISION` from the environment: `F64` (the default) or `F32`.
+fn pair_precision() -> Result<PairPrecision, String> {
+    match std::env::var("PAIR_PRECISION").as_deref() {
+        Err(_) | Ok("F64") => Ok(PairPrecision::F64),
+        Ok("F32") => Ok(PairPrecision::F32),
+        Ok(other) => Err(format!("PAIR_PRECISION = {other:?}: use F64 or F32")),
+    }
+}
+
 fn run(args: &[String]) -> Result<(), String> {
     let started = Instant::now();
+    let pair_precision = pair_precision()?;
     match args.first().map(String::as_str) {
         Some("taylor-green") => {
             let side: usize = arg(args, 1, "SIDE")?;
@@ -43,6 +56,7 @@ fn run(args: &[String]) -> Result<(), String> {
                 } else {
                     Shifting::None
                 },
+                pair_precision,
                 ..FluidSettings::default()
             };
             let (rate, steps) = TaylorGreen { u: 1.0, side }
@@ -68,6 +82,7 @@ fn run(args: &[String]) -> Result<(), String> {
                 h_over_dx,
                 c0: 1400.0,
                 gravity: DVec2::ZERO,
+                pair_precision,
                 ..FluidSettings::default()
             };
             let ((ea, eb), solver) = EllipticalDrop { a0: 100.0 }

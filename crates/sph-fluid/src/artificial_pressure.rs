@@ -27,11 +27,11 @@ pub fn artificial_pressure_factor(w_r: f64, inv_w_dx: f64, n: i32) -> f64 {
 /// the same order as the `powi` library routine (`__powidf2`), so bit for
 /// bit the same result; `powi` was a call per pair and a tenth of the pair
 /// loop (LLVM turns a special case for `n = 4` back into the call). The
-/// setting requires `n ≥ 1`.
+/// setting requires `n ≥ 1`. For `f64` and `f32` alike.
 #[inline]
-pub fn integer_power(mut x: f64, n: u32) -> f64 {
+pub fn integer_power<T: Copy + std::ops::MulAssign + From<u8>>(mut x: T, n: u32) -> T {
     let mut e = n;
-    let mut acc = 1.0;
+    let mut acc = T::from(1);
     loop {
         if e & 1 != 0 {
             acc *= x;
@@ -48,18 +48,7 @@ pub fn integer_power(mut x: f64, n: u32) -> f64 {
 /// [`artificial_pressure_factor`] in `f32`.
 #[inline]
 pub fn artificial_pressure_factor_f32(w_r: f32, inv_w_dx: f32, n: u32) -> f32 {
-    let (mut x, mut e, mut acc) = (w_r * inv_w_dx, n, 1.0f32);
-    loop {
-        if e & 1 != 0 {
-            acc *= x;
-        }
-        e >>= 1;
-        if e == 0 {
-            break;
-        }
-        x *= x;
-    }
-    acc
+    integer_power(w_r * inv_w_dx, n)
 }
 
 #[cfg(test)]

@@ -93,27 +93,32 @@ impl PressureFields {
         match settings.pair_precision {
             PairPrecision::F64 => {
                 self.packed32.clear();
-                self.packed.resize(n, PairInput::default());
-                (&mut self.p, &mut self.packed)
-                    .into_par_iter()
-                    .enumerate()
-                    .with_min_len(1024)
-                    .for_each(|(i, (p, packed))| (*p, *packed) = pack(i));
+                fill(&mut self.p, &mut self.packed, n, pack);
             }
             PairPrecision::F32 => {
                 self.packed.clear();
-                self.packed32.resize(n, PairInput32::default());
-                (&mut self.p, &mut self.packed32)
-                    .into_par_iter()
-                    .enumerate()
-                    .with_min_len(1024)
-                    .for_each(|(i, (p, packed))| {
-                        let (pressure, input) = pack(i);
-                        (*p, *packed) = (pressure, PairInput32::new(&input, origin));
-                    });
+                fill(&mut self.p, &mut self.packed32, n, |i| {
+                    let (pressure, input) = pack(i);
+                    (pressure, PairInput32::new(&input, origin))
+                });
             }
         }
     }
+}
+
+/// Sets `p[i]` and `packed[i]` to `pack(i)` for each of `n` particles, in parallel.
+fn fill<T: Send + Default + Clone>(
+    p: &mut [f64],
+    packed: &mut Vec<T>,
+    n: usize,
+    pack: impl Fn(usize) -> (f64, T) + Sync,
+) {
+    packed.resize(n, T::default());
+    (p, packed.as_mut_slice())
+        .into_par_iter()
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(i, (p, packed))| (*p, *packed) = pack(i));
 }
 
 /// One particle's pressure (Eq. 9) and pair-loop inputs, with the

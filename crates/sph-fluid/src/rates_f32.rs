@@ -21,7 +21,9 @@ use crate::{DensityFilter, FluidSettings, Viscosity};
 use glam::{DVec2, Vec2};
 use multiversion::multiversion;
 use rayon::prelude::*;
-use sph_kernels::{CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2};
+use sph_kernels::{
+    CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2, shift_once,
+};
 
 /// Neighbours evaluated together: eight `f32` fill an AVX2 register.
 const LANES: usize = 8;
@@ -240,21 +242,6 @@ impl Lanes {
             r_art: std::array::from_fn(|l| p[l].r_art),
         }
     }
-}
-
-/// `d − L` or `d + L` where `d` is more than half a period `L` (both
-/// positions wrapped into the box), as [`GridBox::min_image_wrapped`].
-#[inline(always)]
-fn shift_once(d: f32, l: f32) -> f32 {
-    let half = 0.5 * l;
-    let shift = if d > half {
-        l
-    } else if d < -half {
-        -l
-    } else {
-        0.0
-    };
-    d - shift
 }
 
 /// Eq. 3 and Eq. 4 for the particles `first..first + dvel.len()`, in

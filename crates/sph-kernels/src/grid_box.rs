@@ -3,6 +3,7 @@
 use crate::NeighbourError;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+use std::ops::{Mul, Neg, Sub};
 
 /// An axis-aligned box `[min, max]` in metres, optionally periodic along x
 /// and/or y.
@@ -136,16 +137,20 @@ fn min_image_1d(d: f64, l: f64) -> f64 {
 }
 
 /// `d − L` above `L/2`, `d + L` below `−L/2`, else `d`: the minimum image
-/// of `|d| < L`.
+/// of `|d| < L`, as a select (loops over neighbours vectorise). For `f64`
+/// and `f32` alike (the fluid's single-precision pair loop uses it).
 #[inline]
-fn shift_once(d: f64, l: f64) -> f64 {
-    let half = 0.5 * l;
+pub fn shift_once<T>(d: T, l: T) -> T
+where
+    T: Copy + PartialOrd + From<f32> + Mul<Output = T> + Sub<Output = T> + Neg<Output = T>,
+{
+    let half = T::from(0.5) * l;
     let shift = if d > half {
         l
     } else if d < -half {
         -l
     } else {
-        0.0
+        T::from(0.0)
     };
     d - shift
 }

@@ -28,7 +28,7 @@ mod wendland_quintic_1d;
 pub use cell_grid::{CellGrid, Stencil};
 pub use cubic_spline::CubicSpline;
 pub use error::NeighbourError;
-pub use grid_box::GridBox;
+pub use grid_box::{GridBox, shift_once};
 pub use kernel::{Kernel, KernelKind};
 pub use neighbour_list::{NeighbourList, SkinTracker};
 pub use parallel_copy::parallel_copy;
