@@ -22,6 +22,7 @@ pub mod density_diffusion;
 mod eos;
 mod error;
 mod hooks;
+mod lanes_f32;
 pub mod momentum;
 mod neighbour_lanes;
 mod neighbours;

@@ -14,19 +14,19 @@
 use crate::artificial_pressure::artificial_pressure_factor_f32;
 use crate::continuity::continuity_pair_f32;
 use crate::density_diffusion::{density_diffusion_pair_f32, hydrostatic_density_difference_f32};
+use crate::lanes_f32::{LANES, Lanes32};
 use crate::momentum::pressure_pair_f32;
 use crate::rates::{FluidRates, PairInput};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair32, ViscousTerm};
 use crate::{DensityFilter, FluidSettings, Viscosity};
 use glam::{DVec2, Vec2};
 use multiversion::multiversion;
+#[cfg(target_arch = "x86_64")]
+use multiversion::target::target_cfg_f;
 use rayon::prelude::*;
 use sph_kernels::{
     CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2, shift_once,
 };
-
-/// Neighbours evaluated together: eight `f32` fill an AVX2 register.
-const LANES: usize = 8;
 
 /// Below this separation a pair counts as `r = 0` in the shared division
 /// `1/(r d)`: far below any particle spacing, and high enough that `1/(r d)`
@@ -207,43 +207,6 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
         });
 }
 
-/// Up to [`LANES`] neighbours' inputs, structure-of-arrays; lanes past the
-/// chunk's end hold particle `own` itself, a self-pair that adds nothing.
-struct Lanes {
-    x: [f32; LANES],
-    y: [f32; LANES],
-    vx: [f32; LANES],
-    vy: [f32; LANES],
-    rho: [f32; LANES],
-    mass: [f32; LANES],
-    p_rho2: [f32; LANES],
-    r_art: [f32; LANES],
-}
-
-impl Lanes {
-    #[inline(always)]
-    fn gather(packed: &[PairInput32], chunk: &[u32], own: u32) -> Self {
-        let idx: [u32; LANES] = match <&[u32; LANES]>::try_from(chunk) {
-            Ok(full) => *full,
-            Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
-        };
-        // Valid indices are unchanged; the clamp drops the bounds checks.
-        let last = packed.len() - 1;
-        let p: [&PairInput32; LANES] =
-            std::array::from_fn(|l| &packed[(idx[l] as usize).min(last)]);
-        Self {
-            x: std::array::from_fn(|l| p[l].x),
-            y: std::array::from_fn(|l| p[l].y),
-            vx: std::array::from_fn(|l| p[l].vx),
-            vy: std::array::from_fn(|l| p[l].vy),
-            rho: std::array::from_fn(|l| p[l].rho),
-            mass: std::array::from_fn(|l| p[l].mass),
-            p_rho2: std::array::from_fn(|l| p[l].p_rho2),
-            r_art: std::array::from_fn(|l| p[l].r_art),
-        }
-    }
-}
-
 /// Eq. 3 and Eq. 4 for the particles `first..first + dvel.len()`, in
 /// `f32` per pair, with the same branch-free lanes as the `f64` loop
 /// (`rates.rs`), and `DELTA` whether the δ-SPH term is on. Everything is
@@ -273,7 +236,16 @@ fn rates_of_block<
         let mut acc_y = [0.0f32; LANES];
         let mut acc_rho = [0.0f32; LANES];
         for chunk in list.neighbours(i).chunks(LANES) {
-            let b = Lanes::gather(packed, chunk, i as u32);
+            #[cfg(target_arch = "x86_64")]
+            let b = if target_cfg_f!(target_feature = "avx") {
+                // SAFETY: this arm runs only in the clones compiled for, and
+                // chosen on, CPUs with AVX (both have it).
+                unsafe { Lanes32::gather_avx(packed, chunk, i as u32) }
+            } else {
+                Lanes32::gather(packed, chunk, i as u32)
+            };
+            #[cfg(not(target_arch = "x86_64"))]
+            let b = Lanes32::gather(packed, chunk, i as u32);
             for l in 0..LANES {
                 let mut r_ij = Vec2::new(a.x - b.x[l], a.y - b.y[l]);
                 if PERIODIC {
