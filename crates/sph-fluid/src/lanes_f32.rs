@@ -1,10 +1,12 @@
 //! Neighbours of the single-precision pair loop taken eight at a time, one
 //! `f32` array per field: the gather of `rates_f32.rs`.
 
+use crate::neighbour_lanes::lane_inputs;
 use crate::rates_f32::PairInput32;
 
-/// Neighbours evaluated together: eight `f32` fill an AVX2 register.
-pub(crate) const LANES: usize = 8;
+/// Neighbours evaluated together: eight `f32` fill an AVX2 register, as
+/// eight `f64` fill an AVX-512 one.
+pub(crate) use crate::neighbour_lanes::LANES;
 
 /// Up to [`LANES`] neighbours' inputs, structure-of-arrays; lanes past the
 /// chunk's end hold particle `own` itself, a self-pair that adds nothing.
@@ -20,26 +22,12 @@ pub(crate) struct Lanes32 {
     pub r_art: [f32; LANES],
 }
 
-/// The rows of `chunk`'s neighbours, padded with particle `own`, so that
-/// the gathers have a fixed trip count.
-#[inline(always)]
-fn rows<'a>(packed: &'a [PairInput32], chunk: &[u32], own: u32) -> [&'a PairInput32; LANES] {
-    debug_assert!(chunk.len() <= LANES);
-    let idx: [u32; LANES] = match <&[u32; LANES]>::try_from(chunk) {
-        Ok(full) => *full,
-        Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
-    };
-    // Valid indices are unchanged; the clamp drops the bounds checks.
-    let last = packed.len() - 1;
-    std::array::from_fn(|l| &packed[(idx[l] as usize).min(last)])
-}
-
 impl Lanes32 {
     /// Gathers the neighbours `chunk` (at most [`LANES`] indices into
     /// `packed`) field by field, lane by lane.
     #[inline(always)]
     pub fn gather(packed: &[PairInput32], chunk: &[u32], own: u32) -> Self {
-        let p = rows(packed, chunk, own);
+        let p = lane_inputs(packed, chunk, own);
         Self {
             x: std::array::from_fn(|l| p[l].x),
             y: std::array::from_fn(|l| p[l].y),
@@ -67,7 +55,7 @@ impl Lanes32 {
     #[inline(always)]
     pub unsafe fn gather_avx(packed: &[PairInput32], chunk: &[u32], own: u32) -> Self {
         use std::arch::x86_64::*;
-        let p = rows(packed, chunk, own);
+        let p = lane_inputs(packed, chunk, own);
         let row = |l: usize| {
             // SAFETY: `PairInput32` is `repr(C, align(32))` and eight `f32`s,
             // so `p[l]` is a valid, aligned 32-byte load; AVX as above.

@@ -70,8 +70,11 @@ impl NeighbourLanes {
 /// A full chunk is copied as one array and a short one lane by lane: copying
 /// a slice of unknown length into the padded array compiled to a call of
 /// `memcpy` (with a `vzeroupper`) for every chunk.
+///
+/// Generic over the row type, so the `f32` loop's gather (`lanes_f32.rs`)
+/// pads its chunks the same way.
 #[inline(always)]
-fn lane_inputs<'a>(packed: &'a [PairInput], chunk: &[u32], own: u32) -> [&'a PairInput; LANES] {
+pub(crate) fn lane_inputs<'a, T>(packed: &'a [T], chunk: &[u32], own: u32) -> [&'a T; LANES] {
     let idx: [u32; LANES] = match <&[u32; LANES]>::try_from(chunk) {
         Ok(full) => *full,
         Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
