@@ -113,18 +113,15 @@ impl Lanes32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec2;
 
+    /// The `f64` gather tests' row `k`, rounded to `f32` (exact: small
+    /// integers), from the origin.
     fn input(k: f32) -> PairInput32 {
-        PairInput32 {
-            x: k,
-            y: 2.0 * k,
-            vx: 3.0 * k,
-            vy: 4.0 * k,
-            rho: 5.0 * k,
-            mass: 6.0 * k,
-            p_rho2: 7.0 * k,
-            r_art: 8.0 * k,
-        }
+        PairInput32::new(
+            &crate::neighbour_lanes::tests::input(f64::from(k)),
+            DVec2::ZERO,
+        )
     }
 
     #[test]

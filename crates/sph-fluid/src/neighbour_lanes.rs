@@ -249,11 +249,13 @@ impl LaneGeometry {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use glam::DVec2;
 
-    fn input(k: f64) -> PairInput {
+    /// A row whose fields are `k` times 1 to 8, in field order (shared with
+    /// the `f32` gather's tests).
+    pub(crate) fn input(k: f64) -> PairInput {
         PairInput {
             pos: DVec2::new(k, 2.0 * k),
             vel: DVec2::new(3.0 * k, 4.0 * k),
