@@ -35,6 +35,7 @@ mod settings;
 pub mod shepard;
 pub mod shifting;
 mod solver;
+mod stage_update;
 mod timestep;
 pub mod viscosity;
 

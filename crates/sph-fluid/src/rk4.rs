@@ -7,45 +7,17 @@ use crate::phase_times::seconds_since;
 use crate::rates::{FluidRates, PairInput, pack_particle};
 use crate::rates_f32::PairInput32;
 use crate::solver::Solver;
+use crate::stage_update::{self, Advance, CHUNK, StartArrays, StateArrays};
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
 use rayon::prelude::*;
+use sph_kernels::GridBox;
 use std::time::Instant;
 
 /// The RK4 stage weights of `k1..k4` in the final combination.
 const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
 /// Where each stage sits in the step, as a fraction of `dt`.
 const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
-
-/// One particle's state and running sums, as the stage update writes them,
-/// and its copy of the stage's total acceleration (the next evaluation's
-/// `Stage::previous_accel`).
-type StageState<'a> = (
-    &'a mut DVec2,
-    &'a mut DVec2,
-    &'a mut f64,
-    &'a mut DVec2,
-    &'a mut DVec2,
-    &'a mut f64,
-    &'a mut DVec2,
-);
-
-/// One particle's start-of-step state and current rates.
-type StageRates<'a> = (&'a DVec2, &'a DVec2, &'a f64, &'a DVec2, &'a f64);
-
-/// The arrays of [`StageState`], for every particle.
-type StageStates<'a> = (
-    &'a mut [DVec2],
-    &'a mut [DVec2],
-    &'a mut [f64],
-    &'a mut [DVec2],
-    &'a mut [DVec2],
-    &'a mut [f64],
-    &'a mut [DVec2],
-);
-
-/// The arrays of [`StageRates`], for every particle.
-type StageStarts<'a> = (&'a [DVec2], &'a [DVec2], &'a [f64], &'a [DVec2], &'a [f64]);
 
 /// The state at the start of the step and the running weighted sum of the
 /// stage derivatives.
@@ -152,40 +124,20 @@ impl Solver {
     /// loop's inputs for the new state, and measures the largest displacement
     /// since the neighbour build (when there has been one), so the next
     /// evaluation reads the particles once instead of three times.
+    ///
+    /// The stage's total accelerations become `previous_accel` (the next
+    /// evaluation's `Stage::previous_accel`) by a swap of the two buffers:
+    /// the next evaluation writes every `rates.dvel` anew.
     fn accumulate_and_advance(&mut self, b: &mut Rk4Buffers, w: f64, a: f64, first: bool) {
         let bbox = *self.neighbours.bbox();
+        let step = Advance { w, a, first };
         let p = &mut self.particles;
-        let r = &self.rates;
-        let advance = |(pos, vel, rho, s_pos, s_vel, s_rho, prev): StageState<'_>,
-                       (pos0, vel0, rho0, dvel, drho): StageRates<'_>| {
-            *prev = *dvel;
-            let k_pos = *vel;
-            if first {
-                *s_pos = w * k_pos;
-                *s_vel = w * *dvel;
-                *s_rho = w * *drho;
-            } else {
-                *s_pos += w * k_pos;
-                *s_vel += w * *dvel;
-                *s_rho += w * *drho;
-            }
-            *pos = bbox.wrap(*pos0 + a * k_pos);
-            *vel = *vel0 + a * *dvel;
-            *rho = *rho0 + a * *drho;
-            (*pos, *vel, *rho)
-        };
-        let prev = &mut self.previous_accel;
-        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, prev, b, r);
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
         let reference = self.neighbours.reference();
         self.prepared = None;
         if reference.len() != p.mass.len() {
-            state
-                .into_par_iter()
-                .zip(start.into_par_iter())
-                .with_min_len(1024)
-                .for_each(|(s, k)| {
-                    advance(s, k);
-                });
+            stage_update::chunks(state, start)
+                .for_each(|(s, k)| stage_update::advance(&bbox, step, s, k));
         } else {
             let (eos, settings) = (&self.eos, &self.settings);
             let (ap, p_b) = (&settings.artificial_pressure, settings.background_pressure);
@@ -193,7 +145,6 @@ impl Solver {
             let pf = &mut self.pressure;
             pf.p.resize(n, 0.0);
             let pack = |x, v, rho, mass| pack_particle(x, v, rho, mass, eos, ap, p_b);
-            let measure = |x: DVec2, x_ref: DVec2| bbox.min_image(x - x_ref).length_squared();
             let stage = StagePass {
                 state,
                 start,
@@ -204,82 +155,72 @@ impl Solver {
                 PairPrecision::F64 => {
                     pf.packed32.clear();
                     pf.packed.resize(n, PairInput::default());
-                    stage.run(&advance, &mut pf.p, &mut pf.packed, pack, measure)
+                    stage.run(&bbox, step, &mut pf.p, &mut pf.packed, pack)
                 }
                 PairPrecision::F32 => {
                     pf.packed.clear();
                     pf.packed32.resize(n, PairInput32::default());
                     let origin = bbox.min;
                     stage.run(
-                        &advance,
+                        &bbox,
+                        step,
                         &mut pf.p,
                         &mut pf.packed32,
                         |x, v, rho, mass| {
                             let (p, input) = pack(x, v, rho, mass);
                             (p, PairInput32::new(&input, origin))
                         },
-                        measure,
                     )
                 }
             };
             self.prepared = Some(max2.sqrt());
         }
+        std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         b.accumulate_ode(w, first);
     }
 
     /// The last stage: adds `w k` to the running sums and finishes the
     /// step, `y ← y0 + c · Σ w k`, in one pass over the particles (the
     /// same operations, in the same order, as a stage update followed by a
-    /// separate final pass).
+    /// separate final pass). The accelerations become `previous_accel` as
+    /// in [`Solver::accumulate_and_advance`].
     fn accumulate_and_finish(&mut self, b: &mut Rk4Buffers, w: f64, c: f64) {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
-        let r = &self.rates;
-        let prev = &mut self.previous_accel;
-        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, prev, b, r);
-        state
-            .into_par_iter()
-            .zip(start.into_par_iter())
-            .with_min_len(1024)
-            .for_each(
-                |((pos, vel, rho, s_pos, s_vel, s_rho, prev), (pos0, vel0, rho0, dvel, drho))| {
-                    *prev = *dvel;
-                    *s_pos += w * *vel;
-                    *s_vel += w * *dvel;
-                    *s_rho += w * *drho;
-                    *pos = bbox.wrap(*pos0 + c * *s_pos);
-                    *vel = *vel0 + c * *s_vel;
-                    *rho = *rho0 + c * *s_rho;
-                },
-            );
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
+        stage_update::chunks(state, start)
+            .for_each(|(s, k)| stage_update::finish(&bbox, w, c, s, k));
+        std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         self.prepared = None;
         b.accumulate_ode(w, false);
     }
 }
 
-/// What a stage update walks, particle by particle: the state and running
-/// sums it writes with the copy of the stage's accelerations (`prev`, sized
-/// here), and the start-of-step state and stage rates it reads.
+/// What a stage update walks: the state and running sums it writes, and the
+/// start-of-step state and stage rates it reads.
 fn stage_arrays<'a>(
     pos: &'a mut [DVec2],
     vel: &'a mut [DVec2],
     rho: &'a mut [f64],
-    prev: &'a mut Vec<DVec2>,
     b: &'a mut Rk4Buffers,
     r: &'a FluidRates,
-) -> (StageStates<'a>, StageStarts<'a>) {
-    prev.resize(pos.len(), DVec2::ZERO);
+) -> (StateArrays<'a>, StartArrays<'a>) {
     (
-        (
+        StateArrays {
             pos,
             vel,
             rho,
-            &mut b.sum_pos,
-            &mut b.sum_vel,
-            &mut b.sum_rho,
-            prev,
-        ),
-        (&b.pos0, &b.vel0, &b.rho0, &r.dvel, &r.drho),
+            sum_pos: &mut b.sum_pos,
+            sum_vel: &mut b.sum_vel,
+            sum_rho: &mut b.sum_rho,
+        },
+        StartArrays {
+            pos0: &b.pos0,
+            vel0: &b.vel0,
+            rho0: &b.rho0,
+            dvel: &r.dvel,
+            drho: &r.drho,
+        },
     )
 }
 
@@ -287,8 +228,8 @@ fn stage_arrays<'a>(
 /// (into `f64` or `f32` inputs, `T`) and measures the largest squared
 /// displacement since the neighbour build (infinite when one is NaN).
 struct StagePass<'a> {
-    state: StageStates<'a>,
-    start: StageStarts<'a>,
+    state: StateArrays<'a>,
+    start: StartArrays<'a>,
     mass: &'a [f64],
     reference: &'a [DVec2],
 }
@@ -296,28 +237,31 @@ struct StagePass<'a> {
 impl StagePass<'_> {
     fn run<T: Send>(
         self,
-        advance: &(impl Fn(StageState<'_>, StageRates<'_>) -> (DVec2, DVec2, f64) + Sync),
+        bbox: &GridBox,
+        step: Advance,
         pressure: &mut [f64],
         packed: &mut [T],
         pack: impl Fn(DVec2, DVec2, f64, f64) -> (f64, T) + Sync,
-        measure: impl Fn(DVec2, DVec2) -> f64 + Sync,
     ) -> f64 {
-        let extra = (pressure, packed, self.mass, self.reference);
-        let (max2, nan) = self
-            .state
-            .into_par_iter()
-            .zip(self.start.into_par_iter())
+        let extra = (
+            pressure.par_chunks_mut(CHUNK),
+            packed.par_chunks_mut(CHUNK),
+            self.mass.par_chunks(CHUNK),
+            self.reference.par_chunks(CHUNK),
+        );
+        let (max2, nan) = stage_update::chunks(self.state, self.start)
             .zip(extra.into_par_iter())
-            .with_min_len(1024)
-            .fold(
-                || (0.0f64, false),
-                |(max2, nan), ((s, k), (pressure, packed, &mass, &x_ref))| {
-                    let (x, v, rho) = advance(s, k);
-                    (*pressure, *packed) = pack(x, v, rho, mass);
-                    let d2 = measure(x, x_ref);
-                    (if d2 > max2 { d2 } else { max2 }, nan | d2.is_nan())
-                },
-            )
+            .map(|((s, k), (pressure, packed, mass, reference))| {
+                let (mut max2, mut nan) = (0.0f64, false);
+                let mut prepare = |i: usize, x: DVec2, v: DVec2, rho: f64| {
+                    (pressure[i], packed[i]) = pack(x, v, rho, mass[i]);
+                    let d2 = bbox.min_image(x - reference[i]).length_squared();
+                    max2 = if d2 > max2 { d2 } else { max2 };
+                    nan |= d2.is_nan();
+                };
+                stage_update::advance_then(bbox, step, s, k, &mut prepare);
+                (max2, nan)
+            })
             .reduce(|| (0.0, false), |x, y| (x.0.max(y.0), x.1 | y.1));
         if nan { f64::INFINITY } else { max2 }
     }
@@ -403,7 +347,10 @@ mod tests {
         );
         let mut ode_rates = Vec::new();
         solver.evaluate(0.0, 0, &mut (), &mut ode_rates).unwrap();
+        let totals = solver.rates.dvel.clone();
         solver.accumulate_and_advance(&mut b, 1.0, 1e-3, true);
+        // The stage's accelerations are the next evaluation's previous ones.
+        assert_eq!(solver.previous_accel, totals);
         let prepared = solver
             .prepared
             .expect("the update prepares the next evaluation");
@@ -422,8 +369,11 @@ mod tests {
         assert!(moved > 0.0, "the particles must have moved");
         assert_eq!(prepared, moved);
 
-        // The last stage's update prepares nothing and finishes the step:
-        // y0 + c (Σ + w k), exactly.
+        // The next evaluation, as in a step, then the last stage's update:
+        // it prepares nothing and finishes the step, y0 + c (Σ + w k),
+        // exactly.
+        solver.evaluate(0.0, 1, &mut (), &mut ode_rates).unwrap();
+        let totals = solver.rates.dvel.clone();
         let (w, c) = (1.0, 2e-3);
         let expected: Vec<(DVec2, DVec2, f64)> = (0..solver.particles.len())
             .map(|i| {
@@ -439,6 +389,7 @@ mod tests {
             .collect();
         solver.accumulate_and_finish(&mut b, w, c);
         assert_eq!(solver.prepared, None);
+        assert_eq!(solver.previous_accel, totals);
         for (i, &(pos, vel, rho)) in expected.iter().enumerate() {
             let p = &solver.particles;
             assert_eq!(

@@ -1,0 +1,195 @@
+//! The RK4 stage updates, one chunk of particles at a time.
+//!
+//! A stage update is a few multiply-adds a particle over a dozen arrays, so
+//! it is bound by memory and by the work around it: it is written here as
+//! plain loops over each chunk's slices, compiled also for AVX2 and AVX-512
+//! and chosen at run time (as the pair loop is), with the box's periodicity
+//! and the first stage as constants. A closure called per particle from
+//! rayon's zipped iterators was a call with its register saves per particle
+//! (docs/performance.md, step 16). The arithmetic is the same, operation by
+//! operation, as the per-particle formulas in the docs below: the results
+//! are the same bits on every CPU (Rust does not fuse a multiply and an add).
+
+use glam::DVec2;
+use multiversion::multiversion;
+use rayon::prelude::*;
+use sph_kernels::GridBox;
+
+/// Particles per parallel task of a stage update.
+pub(crate) const CHUNK: usize = 1024;
+
+/// The arrays a stage update writes: the state and the running sums of the
+/// stage derivatives.
+pub(crate) struct StateArrays<'a> {
+    pub pos: &'a mut [DVec2],
+    pub vel: &'a mut [DVec2],
+    pub rho: &'a mut [f64],
+    pub sum_pos: &'a mut [DVec2],
+    pub sum_vel: &'a mut [DVec2],
+    pub sum_rho: &'a mut [f64],
+}
+
+/// The arrays a stage update reads: the state at the start of the step and
+/// the current stage's rates.
+#[derive(Clone, Copy)]
+pub(crate) struct StartArrays<'a> {
+    pub pos0: &'a [DVec2],
+    pub vel0: &'a [DVec2],
+    pub rho0: &'a [f64],
+    pub dvel: &'a [DVec2],
+    pub drho: &'a [f64],
+}
+
+/// What the update after a stage other than the last does with it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Advance {
+    /// The stage's weight in the final combination (1, 2, 2, 1).
+    pub w: f64,
+    /// `y ← y0 + a k`: the next stage's node times `dt`.
+    pub a: f64,
+    /// The first stage sets the running sums instead of adding to them.
+    pub first: bool,
+}
+
+/// The same arrays cut into [`CHUNK`]s, paired chunk by chunk.
+pub(crate) fn chunks<'a>(
+    s: StateArrays<'a>,
+    k: StartArrays<'a>,
+) -> impl IndexedParallelIterator<Item = (StateArrays<'a>, StartArrays<'a>)> + 'a {
+    let state = (
+        s.pos.par_chunks_mut(CHUNK),
+        s.vel.par_chunks_mut(CHUNK),
+        s.rho.par_chunks_mut(CHUNK),
+        s.sum_pos.par_chunks_mut(CHUNK),
+        s.sum_vel.par_chunks_mut(CHUNK),
+        s.sum_rho.par_chunks_mut(CHUNK),
+    )
+        .into_par_iter()
+        .map(|(pos, vel, rho, sum_pos, sum_vel, sum_rho)| StateArrays {
+            pos,
+            vel,
+            rho,
+            sum_pos,
+            sum_vel,
+            sum_rho,
+        });
+    let start = (
+        k.pos0.par_chunks(CHUNK),
+        k.vel0.par_chunks(CHUNK),
+        k.rho0.par_chunks(CHUNK),
+        k.dvel.par_chunks(CHUNK),
+        k.drho.par_chunks(CHUNK),
+    )
+        .into_par_iter()
+        .map(|(pos0, vel0, rho0, dvel, drho)| StartArrays {
+            pos0,
+            vel0,
+            rho0,
+            dvel,
+            drho,
+        });
+    state.zip(start)
+}
+
+/// After stages 1–3, for one chunk: `Σ ← Σ + w k` (`Σ ← w k` at the
+/// first) and `y ← y0 + a k`, where `k` is (velocity, acceleration,
+/// density rate).
+pub(crate) fn advance(bbox: &GridBox, step: Advance, s: StateArrays<'_>, k: StartArrays<'_>) {
+    let mut no_pack = |_: usize, _: DVec2, _: DVec2, _: f64| {};
+    match (bbox.is_periodic(), step.first) {
+        (false, false) => advance_chunk::<false, false, _>(bbox, step, s, k, &mut no_pack),
+        (false, true) => advance_chunk::<false, true, _>(bbox, step, s, k, &mut no_pack),
+        (true, false) => advance_chunk::<true, false, _>(bbox, step, s, k, &mut no_pack),
+        (true, true) => advance_chunk::<true, true, _>(bbox, step, s, k, &mut no_pack),
+    }
+}
+
+/// [`advance`], handing each particle's new state to `then(i, x, v, ρ)`
+/// (`i` within the chunk) in the same loop.
+pub(crate) fn advance_then<F>(
+    bbox: &GridBox,
+    step: Advance,
+    s: StateArrays<'_>,
+    k: StartArrays<'_>,
+    then: &mut F,
+) where
+    F: FnMut(usize, DVec2, DVec2, f64),
+{
+    match (bbox.is_periodic(), step.first) {
+        (false, false) => advance_chunk::<false, false, F>(bbox, step, s, k, then),
+        (false, true) => advance_chunk::<false, true, F>(bbox, step, s, k, then),
+        (true, false) => advance_chunk::<true, false, F>(bbox, step, s, k, then),
+        (true, true) => advance_chunk::<true, true, F>(bbox, step, s, k, then),
+    }
+}
+
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn advance_chunk<const PERIODIC: bool, const FIRST: bool, F>(
+    bbox: &GridBox,
+    step: Advance,
+    s: StateArrays<'_>,
+    k: StartArrays<'_>,
+    then: &mut F,
+) where
+    F: FnMut(usize, DVec2, DVec2, f64),
+{
+    let n = s.pos.len();
+    let (pos, vel, rho) = (&mut s.pos[..n], &mut s.vel[..n], &mut s.rho[..n]);
+    let (sum_pos, sum_vel) = (&mut s.sum_pos[..n], &mut s.sum_vel[..n]);
+    let sum_rho = &mut s.sum_rho[..n];
+    let (pos0, vel0, rho0) = (&k.pos0[..n], &k.vel0[..n], &k.rho0[..n]);
+    let (dvel, drho) = (&k.dvel[..n], &k.drho[..n]);
+    let Advance { w, a, .. } = step;
+    for i in 0..n {
+        let k_pos = vel[i];
+        if FIRST {
+            sum_pos[i] = w * k_pos;
+            sum_vel[i] = w * dvel[i];
+            sum_rho[i] = w * drho[i];
+        } else {
+            sum_pos[i] += w * k_pos;
+            sum_vel[i] += w * dvel[i];
+            sum_rho[i] += w * drho[i];
+        }
+        let x = pos0[i] + a * k_pos;
+        pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
+        vel[i] = vel0[i] + a * dvel[i];
+        rho[i] = rho0[i] + a * drho[i];
+        then(i, pos[i], vel[i], rho[i]);
+    }
+}
+
+/// After the last stage, for one chunk: `Σ ← Σ + w k` and the step's end,
+/// `y ← y0 + c Σ` (`c = dt/6`).
+pub(crate) fn finish(bbox: &GridBox, w: f64, c: f64, s: StateArrays<'_>, k: StartArrays<'_>) {
+    if bbox.is_periodic() {
+        finish_chunk::<true>(bbox, w, c, s, k);
+    } else {
+        finish_chunk::<false>(bbox, w, c, s, k);
+    }
+}
+
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn finish_chunk<const PERIODIC: bool>(
+    bbox: &GridBox,
+    w: f64,
+    c: f64,
+    s: StateArrays<'_>,
+    k: StartArrays<'_>,
+) {
+    let n = s.pos.len();
+    let (pos, vel, rho) = (&mut s.pos[..n], &mut s.vel[..n], &mut s.rho[..n]);
+    let (sum_pos, sum_vel) = (&mut s.sum_pos[..n], &mut s.sum_vel[..n]);
+    let sum_rho = &mut s.sum_rho[..n];
+    let (pos0, vel0, rho0) = (&k.pos0[..n], &k.vel0[..n], &k.rho0[..n]);
+    let (dvel, drho) = (&k.dvel[..n], &k.drho[..n]);
+    for i in 0..n {
+        sum_pos[i] += w * vel[i];
+        sum_vel[i] += w * dvel[i];
+        sum_rho[i] += w * drho[i];
+        let x = pos0[i] + c * sum_pos[i];
+        pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
+        vel[i] = vel0[i] + c * sum_vel[i];
+        rho[i] = rho0[i] + c * sum_rho[i];
+    }
+}
