@@ -51,6 +51,12 @@ fn bench_neighbours(c: &mut Criterion) {
         let lat = lattice(n);
         let radius = lat.kernel.support_radius();
         let grid = CellGrid::build(lat.bbox, radius, &lat.positions).expect("lattice fits its box");
+        // The same lattice sorted by cell, as the solver keeps its particles
+        // (the list build's fast path for consecutive candidates).
+        let mut sorted = lat.positions.clone();
+        grid.sorting_permutation()
+            .apply(&mut sorted, &mut Vec::new());
+        let sorted_grid = CellGrid::build(lat.bbox, radius, &sorted).expect("lattice fits its box");
         let list = NeighbourList::build(&grid, &lat.positions, radius).expect("list builds");
         eprintln!(
             "lattice {n}: {} particles, {:.2} neighbours per particle",
@@ -84,6 +90,12 @@ fn bench_neighbours(c: &mut Criterion) {
             group.bench_function(BenchmarkId::new("list_build", threads), |b| {
                 pool.install(|| {
                     b.iter(|| l.rebuild(&grid, black_box(&lat.positions), radius).unwrap())
+                })
+            });
+            let mut l = list.clone();
+            group.bench_function(BenchmarkId::new("list_build_sorted", threads), |b| {
+                pool.install(|| {
+                    b.iter(|| l.rebuild(&sorted_grid, black_box(&sorted), radius).unwrap())
                 })
             });
             let mut out = vec![0.0; lat.positions.len()];

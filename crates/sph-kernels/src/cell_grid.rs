@@ -172,7 +172,7 @@ impl CellGrid {
     /// wraps. Along a bounded axis, a coordinate in `[min, max]` is binned
     /// (the top edge goes into the last cell); outside it is `None` unless
     /// `clamp` is set, as it is for query points.
-    #[inline]
+    #[inline(always)]
     fn axis_cell(&self, x: f64, axis: usize, periodic: bool, clamp: bool) -> Option<usize> {
         if !x.is_finite() {
             return None;
@@ -194,6 +194,7 @@ impl CellGrid {
     /// cells around the cell containing `p`, as at most nine ranges (fewer
     /// where neighbouring cells are contiguous, at a bounded edge, or where a
     /// short periodic axis has fewer than three cells).
+    #[inline(always)]
     pub fn stencil_ranges(&self, p: DVec2) -> Stencil {
         let mut stencil = Stencil::default();
         let Some([cx, cy]) = self.query_cell(p) else {
@@ -255,6 +256,7 @@ impl CellGrid {
     /// outside a bounded axis is clamped to its edge cell); `None` for a
     /// non-finite point. Two points in the same cell see the same
     /// [`CellGrid::stencil_ranges`].
+    #[inline(always)]
     pub fn query_cell(&self, p: DVec2) -> Option<[usize; 2]> {
         Some([
             self.axis_cell(p.x, 0, self.bbox.periodic_x, true)?,
@@ -322,6 +324,7 @@ impl CellGrid {
 }
 
 /// Up to three distinct cells along one axis around cell `c` of `n`.
+#[inline(always)]
 fn axis_stencil(c: usize, n: usize, periodic: bool) -> AxisCells {
     let mut cells = AxisCells::default();
     if periodic {

@@ -24,6 +24,7 @@ mod permutation;
 pub mod reference;
 mod wendland_c2;
 mod wendland_quintic_1d;
+mod within_radius;
 
 pub use cell_grid::{CellGrid, Stencil};
 pub use cubic_spline::CubicSpline;

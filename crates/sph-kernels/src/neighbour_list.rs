@@ -1,8 +1,10 @@
 //! The CSR neighbour list, built in parallel, with an optional Verlet skin.
 
-use crate::{CellGrid, GridBox, NeighbourError};
+use crate::{CellGrid, GridBox, NeighbourError, within_radius};
 use glam::DVec2;
 use multiversion::multiversion;
+#[cfg(target_arch = "x86_64")]
+use multiversion::target::target_cfg_f;
 use rayon::prelude::*;
 
 /// Particles per parallel work unit of the list build.
@@ -171,9 +173,11 @@ impl NeighbourList {
 /// constant it keeps the minimum image out of the candidate loop of a box
 /// without periodicity, where it returns the separation unchanged.
 ///
-/// Compiled also for AVX2 and chosen at run time: the grid lookups' `floor`
-/// is an instruction there and a library call on baseline x86-64.
-#[multiversion(targets("x86_64+avx2+fma"))]
+/// Compiled also for AVX2 (and AVX-512) and chosen at run time: the grid
+/// lookups' `floor` is an instruction there and a library call on baseline
+/// x86-64, and a bounded box's candidates are tested four at a time
+/// (`within_radius`), with the same list.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn collect_block<const PERIODIC: bool>(
     grid: &CellGrid,
     positions: &[DVec2],
@@ -186,6 +190,9 @@ fn collect_block<const PERIODIC: bool>(
     let sorted = grid.sorted_indices();
     let found = &mut block.found;
     block.counts.clear();
+    // Whether this clone was compiled for AVX2 (and so the CPU has it).
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = !PERIODIC && target_cfg_f!(target_feature = "avx2");
     // `found` past `len` is scratch space: it grows when a particle's
     // candidates might not fit.
     let mut len = 0;
@@ -193,28 +200,50 @@ fn collect_block<const PERIODIC: bool>(
         let before = len;
         for range in grid.stencil_ranges(pi).as_slice() {
             let candidates = &sorted[range.clone()];
-            if found.len() < len + candidates.len() {
-                found.resize((len + candidates.len()).max(2 * found.len()), 0);
+            let need = len + candidates.len() + within_radius::SLACK;
+            if found.len() < need {
+                found.resize(need.max(2 * found.len()), 0);
             }
-            // Branch-free append: every candidate is written to the next
-            // free slot, which only advances for a neighbour. A
-            // data-dependent branch here is mispredicted for about a third
-            // of the candidates.
-            let slots = &mut found[len..len + candidates.len()];
-            let mut n = 0;
-            for &j in candidates {
-                let mut d = pi - positions[j as usize];
-                if PERIODIC {
-                    d = bbox.min_image(d);
-                }
-                slots[n] = j;
-                n += usize::from((j != i) & (d.length_squared() < r2_max));
+            let slots = &mut found[len..];
+            #[cfg(target_arch = "x86_64")]
+            if avx2 {
+                // SAFETY: this clone was compiled for, and chosen on, a CPU
+                // with AVX2; `slots` holds the candidates and the slack.
+                len += unsafe {
+                    within_radius::append_within_avx2(positions, candidates, pi, i, r2_max, slots)
+                };
+                continue;
             }
-            len += n;
+            len += if PERIODIC {
+                append_within_periodic(bbox, positions, candidates, pi, i, r2_max, slots)
+            } else {
+                within_radius::append_within(positions, candidates, pi, i, r2_max, slots)
+            };
         }
         block.counts.push((len - before) as u32);
     }
     block.len = len;
+}
+
+/// [`within_radius::append_within`] with the minimum image of a periodic box.
+#[inline(always)]
+fn append_within_periodic(
+    bbox: &GridBox,
+    positions: &[DVec2],
+    candidates: &[u32],
+    pi: DVec2,
+    own: u32,
+    r2_max: f64,
+    slots: &mut [u32],
+) -> usize {
+    let slots = &mut slots[..candidates.len()];
+    let mut n = 0;
+    for &j in candidates {
+        let d = bbox.min_image(pi - positions[j as usize]);
+        slots[n] = j;
+        n += usize::from((j != own) & (d.length_squared() < r2_max));
+    }
+    n
 }
 
 /// Tracks how far particles have moved since a neighbour list was built, to
