@@ -7,7 +7,7 @@ use crate::phase_times::seconds_since;
 use crate::rates::{FluidRates, PairInput, pack_particle};
 use crate::rates_f32::PairInput32;
 use crate::solver::Solver;
-use crate::stage_update::{self, Advance, CHUNK, StartArrays, StateArrays};
+use crate::stage_update::{self, Advance, CHUNK, EachNewState, StartArrays, StateArrays};
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
 use rayon::prelude::*;
@@ -235,13 +235,13 @@ struct StagePass<'a> {
 }
 
 impl StagePass<'_> {
-    fn run<T: Send>(
+    fn run<T: Send, P: Fn(DVec2, DVec2, f64, f64) -> (f64, T) + Sync>(
         self,
         bbox: &GridBox,
         step: Advance,
         pressure: &mut [f64],
         packed: &mut [T],
-        pack: impl Fn(DVec2, DVec2, f64, f64) -> (f64, T) + Sync,
+        pack: P,
     ) -> f64 {
         let extra = (
             pressure.par_chunks_mut(CHUNK),
@@ -252,18 +252,45 @@ impl StagePass<'_> {
         let (max2, nan) = stage_update::chunks(self.state, self.start)
             .zip(extra.into_par_iter())
             .map(|((s, k), (pressure, packed, mass, reference))| {
-                let (mut max2, mut nan) = (0.0f64, false);
-                let mut prepare = |i: usize, x: DVec2, v: DVec2, rho: f64| {
-                    (pressure[i], packed[i]) = pack(x, v, rho, mass[i]);
-                    let d2 = bbox.min_image(x - reference[i]).length_squared();
-                    max2 = if d2 > max2 { d2 } else { max2 };
-                    nan |= d2.is_nan();
+                let mut prepare = Prepare {
+                    bbox,
+                    pack: &pack,
+                    pressure,
+                    packed,
+                    mass,
+                    reference,
+                    max2: 0.0,
+                    nan: false,
                 };
                 stage_update::advance_then(bbox, step, s, k, &mut prepare);
-                (max2, nan)
+                (prepare.max2, prepare.nan)
             })
             .reduce(|| (0.0, false), |x, y| (x.0.max(y.0), x.1 | y.1));
         if nan { f64::INFINITY } else { max2 }
+    }
+}
+
+/// One chunk's next evaluation prepared in the stage update's loop: the
+/// pressure and packed pair inputs of each new state, and the largest
+/// squared displacement since the neighbour build.
+struct Prepare<'a, T, P> {
+    bbox: &'a GridBox,
+    pack: &'a P,
+    pressure: &'a mut [f64],
+    packed: &'a mut [T],
+    mass: &'a [f64],
+    reference: &'a [DVec2],
+    max2: f64,
+    nan: bool,
+}
+
+impl<T, P: Fn(DVec2, DVec2, f64, f64) -> (f64, T)> EachNewState for Prepare<'_, T, P> {
+    #[inline(always)]
+    fn visit(&mut self, i: usize, x: DVec2, v: DVec2, rho: f64) {
+        (self.pressure[i], self.packed[i]) = (self.pack)(x, v, rho, self.mass[i]);
+        let d2 = self.bbox.min_image(x - self.reference[i]).length_squared();
+        self.max2 = if d2 > self.max2 { d2 } else { self.max2 };
+        self.nan |= d2.is_nan();
     }
 }
 

@@ -91,30 +91,38 @@ pub(crate) fn chunks<'a>(
     state.zip(start)
 }
 
+/// What a stage update does with each particle's new state in the same
+/// loop (`i` within the chunk): a trait with an always-inlined method, so
+/// that the work joins the loop in its AVX2 or AVX-512 clone. A closure
+/// stayed a call per particle there.
+pub(crate) trait EachNewState {
+    fn visit(&mut self, i: usize, x: DVec2, v: DVec2, rho: f64);
+}
+
+/// Nothing more to do.
+struct Nothing;
+
+impl EachNewState for Nothing {
+    #[inline(always)]
+    fn visit(&mut self, _: usize, _: DVec2, _: DVec2, _: f64) {}
+}
+
 /// After stages 1–3, for one chunk: `Σ ← Σ + w k` (`Σ ← w k` at the
 /// first) and `y ← y0 + a k`, where `k` is (velocity, acceleration,
 /// density rate).
 pub(crate) fn advance(bbox: &GridBox, step: Advance, s: StateArrays<'_>, k: StartArrays<'_>) {
-    let mut no_pack = |_: usize, _: DVec2, _: DVec2, _: f64| {};
-    match (bbox.is_periodic(), step.first) {
-        (false, false) => advance_chunk::<false, false, _>(bbox, step, s, k, &mut no_pack),
-        (false, true) => advance_chunk::<false, true, _>(bbox, step, s, k, &mut no_pack),
-        (true, false) => advance_chunk::<true, false, _>(bbox, step, s, k, &mut no_pack),
-        (true, true) => advance_chunk::<true, true, _>(bbox, step, s, k, &mut no_pack),
-    }
+    advance_then(bbox, step, s, k, &mut Nothing);
 }
 
-/// [`advance`], handing each particle's new state to `then(i, x, v, ρ)`
-/// (`i` within the chunk) in the same loop.
-pub(crate) fn advance_then<F>(
+/// [`advance`], handing each particle's new state to `then` in the same
+/// loop.
+pub(crate) fn advance_then<F: EachNewState>(
     bbox: &GridBox,
     step: Advance,
     s: StateArrays<'_>,
     k: StartArrays<'_>,
     then: &mut F,
-) where
-    F: FnMut(usize, DVec2, DVec2, f64),
-{
+) {
     match (bbox.is_periodic(), step.first) {
         (false, false) => advance_chunk::<false, false, F>(bbox, step, s, k, then),
         (false, true) => advance_chunk::<false, true, F>(bbox, step, s, k, then),
@@ -124,15 +132,13 @@ pub(crate) fn advance_then<F>(
 }
 
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn advance_chunk<const PERIODIC: bool, const FIRST: bool, F>(
+fn advance_chunk<const PERIODIC: bool, const FIRST: bool, F: EachNewState>(
     bbox: &GridBox,
     step: Advance,
     s: StateArrays<'_>,
     k: StartArrays<'_>,
     then: &mut F,
-) where
-    F: FnMut(usize, DVec2, DVec2, f64),
-{
+) {
     let n = s.pos.len();
     let (pos, vel, rho) = (&mut s.pos[..n], &mut s.vel[..n], &mut s.rho[..n]);
     let (sum_pos, sum_vel) = (&mut s.sum_pos[..n], &mut s.sum_vel[..n]);
@@ -155,7 +161,7 @@ fn advance_chunk<const PERIODIC: bool, const FIRST: bool, F>(
         pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
         vel[i] = vel0[i] + a * dvel[i];
         rho[i] = rho0[i] + a * drho[i];
-        then(i, pos[i], vel[i], rho[i]);
+        then.visit(i, pos[i], vel[i], rho[i]);
     }
 }
 
