@@ -215,7 +215,10 @@ fn collect_block<const PERIODIC: bool>(
                 continue;
             }
             len += if PERIODIC {
-                append_within_periodic(bbox, positions, candidates, pi, i, r2_max, slots)
+                let image = |d| bbox.min_image(d);
+                within_radius::append_within_image(
+                    positions, candidates, pi, i, r2_max, slots, image,
+                )
             } else {
                 within_radius::append_within(positions, candidates, pi, i, r2_max, slots)
             };
@@ -223,27 +226,6 @@ fn collect_block<const PERIODIC: bool>(
         block.counts.push((len - before) as u32);
     }
     block.len = len;
-}
-
-/// [`within_radius::append_within`] with the minimum image of a periodic box.
-#[inline(always)]
-fn append_within_periodic(
-    bbox: &GridBox,
-    positions: &[DVec2],
-    candidates: &[u32],
-    pi: DVec2,
-    own: u32,
-    r2_max: f64,
-    slots: &mut [u32],
-) -> usize {
-    let slots = &mut slots[..candidates.len()];
-    let mut n = 0;
-    for &j in candidates {
-        let d = bbox.min_image(pi - positions[j as usize]);
-        slots[n] = j;
-        n += usize::from((j != own) & (d.length_squared() < r2_max));
-    }
-    n
 }
 
 /// Tracks how far particles have moved since a neighbour list was built, to

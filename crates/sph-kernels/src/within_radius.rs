@@ -18,10 +18,6 @@ pub(crate) const SLACK: usize = 8;
 
 /// Appends to the front of `slots` every `j` of `candidates`, in order, with
 /// `j ≠ own` and `|p_i − positions[j]|² < r2_max`, and returns how many.
-///
-/// Branch-free: every candidate is written to the next free slot, which
-/// only advances for a neighbour. A data-dependent branch here is
-/// mispredicted for about a third of the candidates.
 #[inline(always)]
 pub(crate) fn append_within(
     positions: &[DVec2],
@@ -31,10 +27,29 @@ pub(crate) fn append_within(
     r2_max: f64,
     slots: &mut [u32],
 ) -> usize {
+    append_within_image(positions, candidates, pi, own, r2_max, slots, |d| d)
+}
+
+/// [`append_within`] for the separations `image(p_i − x_j)` (a periodic
+/// box's minimum image).
+///
+/// Branch-free: every candidate is written to the next free slot, which
+/// only advances for a neighbour. A data-dependent branch here is
+/// mispredicted for about a third of the candidates.
+#[inline(always)]
+pub(crate) fn append_within_image(
+    positions: &[DVec2],
+    candidates: &[u32],
+    pi: DVec2,
+    own: u32,
+    r2_max: f64,
+    slots: &mut [u32],
+    image: impl Fn(DVec2) -> DVec2,
+) -> usize {
     let slots = &mut slots[..candidates.len()];
     let mut n = 0;
     for &j in candidates {
-        let d = pi - positions[j as usize];
+        let d = image(pi - positions[j as usize]);
         slots[n] = j;
         n += usize::from((j != own) & (d.length_squared() < r2_max));
     }
