@@ -214,14 +214,10 @@ fn collect_block<const PERIODIC: bool>(
                 };
                 continue;
             }
-            len += if PERIODIC {
-                let image = |d| bbox.min_image(d);
-                within_radius::append_within_image(
-                    positions, candidates, pi, i, r2_max, slots, image,
-                )
-            } else {
-                within_radius::append_within(positions, candidates, pi, i, r2_max, slots)
-            };
+            let image = |d| if PERIODIC { bbox.min_image(d) } else { d };
+            len += within_radius::append_within_image(
+                positions, candidates, pi, i, r2_max, slots, image,
+            );
         }
         block.counts.push((len - before) as u32);
     }
