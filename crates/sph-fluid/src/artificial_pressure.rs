@@ -1,6 +1,7 @@
 //! Monaghan's (2000) artificial pressure, the `R_ij f_ij^n` term of Eq. 4.
 
 use crate::ArtificialPressure;
+use sph_kernels::Lane;
 
 /// `R_i` of Monaghan (2000): `ε |p_i|/ρ_i²`, with `ε = eps_negative` when
 /// `p_i < 0` and `eps_positive` otherwise. `R_ij = R_i + R_j`.
@@ -20,7 +21,14 @@ pub fn artificial_pressure_coefficient(p: f64, rho: f64, ap: &ArtificialPressure
 /// `f_ij^n` with `f_ij = W(r_ij)/W(dx)`.
 #[inline]
 pub fn artificial_pressure_factor(w_r: f64, inv_w_dx: f64, n: i32) -> f64 {
-    integer_power(w_r * inv_w_dx, n.unsigned_abs())
+    artificial_pressure_factor_lanes(w_r, inv_w_dx, n.unsigned_abs())
+}
+
+/// [`artificial_pressure_factor`] for one pair or for several in SIMD
+/// lanes, with the same operations.
+#[inline(always)]
+pub fn artificial_pressure_factor_lanes<T: Lane>(w_r: T, inv_w_dx: T, n: u32) -> T {
+    integer_power_from(w_r.splat(1.0), w_r * inv_w_dx, n)
 }
 
 /// `x^n` for `n ≥ 0` by repeated squaring, inline. The same operations in
@@ -29,9 +37,16 @@ pub fn artificial_pressure_factor(w_r: f64, inv_w_dx: f64, n: i32) -> f64 {
 /// loop (LLVM turns a special case for `n = 4` back into the call). The
 /// setting requires `n ≥ 1`. For `f64` and `f32` alike.
 #[inline]
-pub fn integer_power<T: Copy + std::ops::MulAssign + From<u8>>(mut x: T, n: u32) -> T {
+pub fn integer_power<T: Copy + std::ops::MulAssign + From<u8>>(x: T, n: u32) -> T {
+    integer_power_from(T::from(1), x, n)
+}
+
+/// [`integer_power`] with the caller's `one`, for types that cannot make
+/// one by themselves (SIMD lanes, [`Lane::splat`]).
+#[inline(always)]
+pub fn integer_power_from<T: Copy + std::ops::MulAssign>(one: T, mut x: T, n: u32) -> T {
     let mut e = n;
-    let mut acc = T::from(1);
+    let mut acc = one;
     loop {
         if e & 1 != 0 {
             acc *= x;

@@ -29,6 +29,8 @@ mod neighbours;
 mod particles;
 mod phase_times;
 mod rates;
+#[cfg(target_arch = "x86_64")]
+mod rates_avx512;
 mod rates_f32;
 mod rk4;
 mod settings;

@@ -1,6 +1,7 @@
 //! The pressure part of the momentum equation, the paper's Eq. 4.
 
 use glam::{DVec2, Vec2};
+use sph_kernels::Lane;
 
 /// One neighbour's pressure contribution to `du_i/dt` in Eq. 4:
 /// `−m_j (p_i/ρ_i² + p_j/ρ_j² + R_ij f_ij^n) ∇_i W_ij`.
@@ -17,7 +18,23 @@ pub fn pressure_pair(
     artificial: f64,
     grad_w: DVec2,
 ) -> DVec2 {
-    grad_w * (-m_j * (p_rho2_i + p_rho2_j + artificial))
+    let (x, y) = pressure_pair_lanes(m_j, p_rho2_i, p_rho2_j, artificial, grad_w.x, grad_w.y);
+    DVec2::new(x, y)
+}
+
+/// [`pressure_pair`] (Eq. 4) for one pair or for several in SIMD lanes,
+/// with `∇_i W_ij = (gx, gy)`: the same operations in the same order.
+#[inline(always)]
+pub fn pressure_pair_lanes<T: Lane>(
+    m_j: T,
+    p_rho2_i: T,
+    p_rho2_j: T,
+    artificial: T,
+    gx: T,
+    gy: T,
+) -> (T, T) {
+    let k = -m_j * (p_rho2_i + p_rho2_j + artificial);
+    (gx * k, gy * k)
 }
 
 /// [`pressure_pair`] (Eq. 4) in `f32`.

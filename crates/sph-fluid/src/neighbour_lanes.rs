@@ -6,7 +6,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::rates::PairInput;
-use sph_kernels::{GridBox, Kernel};
+#[cfg(target_arch = "x86_64")]
+use sph_kernels::F64x8;
+use sph_kernels::{GridBox, Kernel, Lane};
 
 /// How many neighbours the pair loop evaluates together: eight `f64` fill
 /// an AVX-512 register or two AVX2 ones.
@@ -100,6 +102,29 @@ impl NeighbourLanes {
     /// function would stay a call); the intrinsics inline there.
     #[inline(always)]
     pub unsafe fn gather_avx512(packed: &[PairInput], chunk: &[u32], own: u32) -> Self {
+        // SAFETY: the caller guarantees AVX-512F.
+        let f = unsafe { Self::transpose_avx512(packed, chunk, own) }.map(F64x8::to_array);
+        Self {
+            x: f[0],
+            y: f[1],
+            vx: f[2],
+            vy: f[3],
+            rho: f[4],
+            mass: f[5],
+            p_rho2: f[6],
+            r_art: f[7],
+        }
+    }
+
+    /// The fields of [`NeighbourLanes::gather_avx512`] in registers, in the
+    /// order of [`PairInput`]'s fields: position x and y, velocity x and
+    /// y, density, mass, `(p + p_b)/ρ²`, `R`.
+    ///
+    /// # Safety
+    ///
+    /// As for [`NeighbourLanes::gather_avx512`].
+    #[inline(always)]
+    pub unsafe fn transpose_avx512(packed: &[PairInput], chunk: &[u32], own: u32) -> [F64x8; 8] {
         use std::arch::x86_64::*;
         debug_assert!(chunk.len() <= LANES);
         let p = lane_inputs(packed, chunk, own);
@@ -134,27 +159,18 @@ impl NeighbourLanes {
             let u7 = _mm512_permutex2var_pd(t5, hi, t7);
             // Eight rows: the low halves of u0 and u4 are field 0, the high
             // halves field 4, and so on.
-            let field = |a, b, high: bool| -> [f64; LANES] {
-                let v = if high {
-                    _mm512_shuffle_f64x2::<0xEE>(a, b)
-                } else {
-                    _mm512_shuffle_f64x2::<0x44>(a, b)
-                };
-                let mut out = [0.0; LANES];
-                // `out` is eight `f64`s; an unaligned store.
-                _mm512_storeu_pd(out.as_mut_ptr(), v);
-                out
-            };
-            Self {
-                x: field(u0, u4, false),
-                y: field(u2, u6, false),
-                vx: field(u1, u5, false),
-                vy: field(u3, u7, false),
-                rho: field(u0, u4, true),
-                mass: field(u2, u6, true),
-                p_rho2: field(u1, u5, true),
-                r_art: field(u3, u7, true),
-            }
+            let low = |a, b| F64x8::from_register(_mm512_shuffle_f64x2::<0x44>(a, b));
+            let high = |a, b| F64x8::from_register(_mm512_shuffle_f64x2::<0xEE>(a, b));
+            [
+                low(u0, u4),
+                low(u2, u6),
+                low(u1, u5),
+                low(u3, u7),
+                high(u0, u4),
+                high(u2, u6),
+                high(u1, u5),
+                high(u3, u7),
+            ]
         }
     }
 }
@@ -231,20 +247,59 @@ impl LaneGeometry {
             }
         }
         for l in 0..LANES {
-            let r2 = g.rx[l] * g.rx[l] + g.ry[l] * g.ry[l];
-            let r = r2.sqrt();
-            let (w, dw) = kernel.value_and_derivative(r);
-            let d = denominator(l, r2);
-            let inv_rd = 1.0 / (r.max(R_FLOOR) * d);
-            // ∇W = r_ij (dW/dr)/r, zero for a self-pair.
-            let f = if r > 0.0 { dw * (inv_rd * d) } else { 0.0 };
-            g.r2[l] = r2;
-            g.w[l] = w;
-            g.gx[l] = g.rx[l] * f;
-            g.gy[l] = g.ry[l] * f;
-            g.inv_d[l] = inv_rd * r;
+            let p = PairGeometry::new(
+                g.rx[l],
+                g.ry[l],
+                |r| kernel.value_and_derivative(r),
+                |r2| denominator(l, r2),
+            );
+            g.r2[l] = p.r2;
+            g.w[l] = p.w;
+            g.gx[l] = p.gx;
+            g.gy[l] = p.gy;
+            g.inv_d[l] = p.inv_d;
         }
         g
+    }
+}
+
+/// The kernel geometry of one pair, or of several in SIMD lanes
+/// ([`Lane`]): the same operations in the same order either way.
+#[derive(Debug, Clone, Copy)]
+pub struct PairGeometry<T> {
+    /// `|r_ij|²`.
+    pub r2: T,
+    /// `W(r_ij)`.
+    pub w: T,
+    /// `∇_i W_ij`, x.
+    pub gx: T,
+    /// `∇_i W_ij`, y.
+    pub gy: T,
+    /// `1/d_ij` of the denominator `d_ij`, 0 for a pair at `r = 0`.
+    pub inv_d: T,
+}
+
+impl<T: Lane> PairGeometry<T> {
+    /// The geometry of the separation `(rx, ry)`, with the kernel's
+    /// `(W, dW/dr)` and the caller's positive denominator `d(r²)`; see
+    /// [`LaneGeometry::new`] for the one division that gives `1/r` and
+    /// `1/d`.
+    #[inline(always)]
+    pub fn new(rx: T, ry: T, kernel: impl Fn(T) -> (T, T), denominator: impl Fn(T) -> T) -> Self {
+        let r2 = rx * rx + ry * ry;
+        let r = r2.sqrt();
+        let (w, dw) = kernel(r);
+        let d = denominator(r2);
+        let inv_rd = r.splat(1.0) / (r.max(r.splat(R_FLOOR)) * d);
+        // ∇W = r_ij (dW/dr)/r, zero for a self-pair.
+        let f = r.positive_or_zero(dw * (inv_rd * d));
+        Self {
+            r2,
+            w,
+            gx: rx * f,
+            gy: ry * f,
+            inv_d: inv_rd * r,
+        }
     }
 }
 

@@ -9,6 +9,8 @@ use crate::continuity::continuity_pair;
 use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_difference};
 use crate::momentum::pressure_pair;
 use crate::neighbour_lanes::{LANES, LaneGeometry, NeighbourLanes};
+#[cfg(target_arch = "x86_64")]
+use crate::rates_avx512::rates_of_block_avx512;
 use crate::rates_f32::{PairInput32, evaluate_fluid_rates_f32};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
 use crate::{DensityFilter, FluidSettings, PairPrecision, Particles, Tait, Viscosity};
@@ -147,18 +149,18 @@ pub fn pack_particle(
 
 /// Constants of one evaluation, shared by all pairs.
 #[derive(Debug, Clone, Copy)]
-struct PairConstants {
-    gravity: DVec2,
-    artificial: bool,
-    n: i32,
-    inv_w_dx: f64,
+pub(crate) struct PairConstants {
+    pub(crate) gravity: DVec2,
+    pub(crate) artificial: bool,
+    pub(crate) n: i32,
+    pub(crate) inv_w_dx: f64,
     /// `δ h c0` of the δ-SPH term; 0 when it is off.
-    delta_h_c0: f64,
-    rho0: f64,
-    tait_b: f64,
-    inv_gamma: f64,
+    pub(crate) delta_h_c0: f64,
+    pub(crate) rho0: f64,
+    pub(crate) tait_b: f64,
+    pub(crate) inv_gamma: f64,
     /// `η² = 0.01 h²`, keeping the δ-SPH term finite for close pairs.
-    eta2: f64,
+    pub(crate) eta2: f64,
 }
 
 /// Evaluates Eq. 3 and Eq. 4 (with gravity) for every particle into `rates`.
@@ -201,10 +203,10 @@ pub fn evaluate_fluid_rates(
 
 /// What the pair loop reads: the packed particles, their neighbours, the box.
 #[derive(Clone, Copy)]
-struct PairInputs<'a> {
-    packed: &'a [PairInput],
-    list: &'a NeighbourList,
-    bbox: &'a GridBox,
+pub(crate) struct PairInputs<'a> {
+    pub(crate) packed: &'a [PairInput],
+    pub(crate) list: &'a NeighbourList,
+    pub(crate) bbox: &'a GridBox,
 }
 
 fn with_viscosity<K: Kernel>(
@@ -319,6 +321,13 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>
     dvel: &mut [DVec2],
     drho: &mut [f64],
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if target_cfg_f!(target_feature = "avx512f") && !PERIODIC && c.delta_h_c0 == 0.0 {
+        // SAFETY: this arm runs only in the clone compiled for, and chosen
+        // on, CPUs with AVX-512F.
+        unsafe { rates_of_block_avx512::<K, V, N>(&kernel, &visc, c, inputs, first, dvel, drho) };
+        return;
+    }
     let PairInputs { packed, list, bbox } = inputs;
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;

@@ -1,6 +1,7 @@
 //! The viscous term of Eq. 4: Lo & Shao (Eq. 10), or Monaghan's artificial viscosity.
 
 use glam::{DVec2, Vec2};
+use sph_kernels::Lane;
 
 /// What a viscous model needs to know about a pair `i, j`.
 #[derive(Debug, Clone, Copy)]
@@ -38,17 +39,69 @@ pub struct ViscousPair32 {
     pub grad_w: Vec2,
 }
 
+/// [`ViscousPair`] for one pair or for several in SIMD lanes ([`Lane`]),
+/// component by component (without `r²`, which no law needs here).
+#[derive(Debug, Clone, Copy)]
+pub struct ViscousLanes<T> {
+    /// Mass of `j`.
+    pub m_j: T,
+    /// Density of `i`.
+    pub rho_i: T,
+    /// Density of `j`.
+    pub rho_j: T,
+    /// `r_ij`, x and y.
+    pub r_ij: (T, T),
+    /// `u_ij`, x and y.
+    pub u_ij: (T, T),
+    /// `∇_i W_ij`, x and y.
+    pub grad_w: (T, T),
+}
+
+impl From<&ViscousPair> for ViscousLanes<f64> {
+    fn from(p: &ViscousPair) -> Self {
+        Self {
+            m_j: p.m_j,
+            rho_i: p.rho_i,
+            rho_j: p.rho_j,
+            r_ij: (p.r_ij.x, p.r_ij.y),
+            u_ij: (p.u_ij.x, p.u_ij.y),
+            grad_w: (p.grad_w.x, p.grad_w.y),
+        }
+    }
+}
+
+/// `a · b` of two vectors given by their components, as `DVec2::dot`.
+#[inline(always)]
+fn dot<T: Lane>(a: (T, T), b: (T, T)) -> T {
+    a.0 * b.0 + a.1 * b.1
+}
+
 /// A viscous acceleration law, evaluated pair by pair. Implementations are
 /// small `Copy` values, so the evaluation loop is generic over them.
 pub trait ViscousTerm: Copy + Send + Sync {
     /// The one quantity the law divides by, so that a caller can fold the
     /// division into another one (the fluid pair loop shares it with `1/r`).
     /// Positive for every pair (it includes `η²`).
-    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64;
+    #[inline]
+    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64 {
+        self.denominator_lanes(rho_i, rho_j, r2)
+    }
 
     /// `j`'s contribution to the viscous acceleration of `i`, given
     /// `inv_denominator = 1/denominator(ρ_i, ρ_j, r²)`.
-    fn pair_with_inverse(&self, pair: &ViscousPair, inv_denominator: f64) -> DVec2;
+    #[inline]
+    fn pair_with_inverse(&self, pair: &ViscousPair, inv_denominator: f64) -> DVec2 {
+        let (x, y) = self.pair_with_inverse_lanes(&pair.into(), inv_denominator);
+        DVec2::new(x, y)
+    }
+
+    /// [`ViscousTerm::denominator`] for one pair or for several in SIMD
+    /// lanes: the same operations, so each lane has the scalar bits.
+    fn denominator_lanes<T: Lane>(&self, rho_i: T, rho_j: T, r2: T) -> T;
+
+    /// [`ViscousTerm::pair_with_inverse`] for one pair or for several in
+    /// SIMD lanes, as x and y.
+    fn pair_with_inverse_lanes<T: Lane>(&self, pair: &ViscousLanes<T>, inv_d: T) -> (T, T);
 
     /// [`ViscousTerm::denominator`] in `f32`.
     fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32;
@@ -84,20 +137,30 @@ impl LoShao {
     }
 }
 
+impl LoShao {
+    /// Eq. 10's factor of `u_ij` for one pair or for several in SIMD
+    /// lanes, `m_j 4(μ_i + μ_j) (r_ij·∇_i W_ij) / d_ij` with `μ = ρν`,
+    /// from `r_dot_grad = r_ij·∇_i W_ij` and `inv_d = 1/d_ij`.
+    #[inline(always)]
+    fn coefficient_lanes<T: Lane>(&self, m_j: T, rho_i: T, rho_j: T, r_dot_grad: T, inv_d: T) -> T {
+        let nu = m_j.splat(self.nu);
+        let (mu_i, mu_j) = (rho_i * nu, rho_j * nu);
+        m_j * m_j.splat(4.0) * (mu_i + mu_j) * r_dot_grad * inv_d
+    }
+}
+
 impl ViscousTerm for LoShao {
     /// `(ρ_i + ρ_j)² (r_ij² + η²)`.
-    #[inline]
-    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64 {
+    #[inline(always)]
+    fn denominator_lanes<T: Lane>(&self, rho_i: T, rho_j: T, r2: T) -> T {
         let rho_sum = rho_i + rho_j;
-        rho_sum * rho_sum * (r2 + self.eta2)
+        rho_sum * rho_sum * (r2 + r2.splat(self.eta2))
     }
 
-    #[inline]
-    fn pair_with_inverse(&self, p: &ViscousPair, inv_denominator: f64) -> DVec2 {
-        let mu_i = p.rho_i * self.nu;
-        let mu_j = p.rho_j * self.nu;
-        let coeff = p.m_j * 4.0 * (mu_i + mu_j) * p.r_ij.dot(p.grad_w) * inv_denominator;
-        p.u_ij * coeff
+    #[inline(always)]
+    fn pair_with_inverse_lanes<T: Lane>(&self, p: &ViscousLanes<T>, inv_d: T) -> (T, T) {
+        let coeff = self.coefficient_lanes(p.m_j, p.rho_i, p.rho_j, dot(p.r_ij, p.grad_w), inv_d);
+        (p.u_ij.0 * coeff, p.u_ij.1 * coeff)
     }
     #[inline]
     fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32 {
@@ -144,19 +207,21 @@ impl ArtificialViscosity {
 
 impl ViscousTerm for ArtificialViscosity {
     /// `(r_ij² + η²) ρ̄_ij`, with `ρ̄_ij = (ρ_i + ρ_j)/2`.
-    #[inline]
-    fn denominator(&self, rho_i: f64, rho_j: f64, r2: f64) -> f64 {
-        (r2 + self.eta2) * (0.5 * (rho_i + rho_j))
+    #[inline(always)]
+    fn denominator_lanes<T: Lane>(&self, rho_i: T, rho_j: T, r2: T) -> T {
+        (r2 + r2.splat(self.eta2)) * (r2.splat(0.5) * (rho_i + rho_j))
     }
 
-    #[inline]
-    fn pair_with_inverse(&self, p: &ViscousPair, inv_denominator: f64) -> DVec2 {
-        let ur = p.u_ij.dot(p.r_ij);
-        if ur >= 0.0 {
-            return DVec2::ZERO;
-        }
-        let pi_ij = -self.alpha * self.c0 * self.h * ur * inv_denominator;
-        p.grad_w * (-p.m_j * pi_ij)
+    /// Zero for separating pairs (`u_ij · r_ij ≥ 0`).
+    #[inline(always)]
+    fn pair_with_inverse_lanes<T: Lane>(&self, p: &ViscousLanes<T>, inv_d: T) -> (T, T) {
+        let ur = dot(p.u_ij, p.r_ij);
+        let pi_ij = ur.splat(-self.alpha * self.c0 * self.h) * ur * inv_d;
+        let k = -p.m_j * pi_ij;
+        (
+            ur.zero_unless_negative(p.grad_w.0 * k),
+            ur.zero_unless_negative(p.grad_w.1 * k),
+        )
     }
     #[inline]
     fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32 {

@@ -1,6 +1,6 @@
 //! The 2D cubic B-spline kernel of the paper's Eq. 6.
 
-use crate::Kernel;
+use crate::{Kernel, Lane};
 use std::f64::consts::PI;
 
 /// The cubic spline of Monaghan & Lattanzio (1985), the paper's Eq. 6:
@@ -83,14 +83,16 @@ impl Kernel for CubicSpline {
     /// `x₊ = max(x, 0)`: the same polynomial on each piece (equal to
     /// rounding), and exactly zero from `q = 2` on, so a loop over
     /// neighbours needs no cut-off test and vectorises.
-    #[inline]
-    fn value_and_derivative(&self, r: f64) -> (f64, f64) {
-        let q = r * self.inv_h;
-        let t = (2.0 - q).max(0.0);
-        let s = (1.0 - q).max(0.0);
-        let w = 0.25 * t * t * t - s * s * s;
-        let dw = 3.0 * s * s - 0.75 * t * t;
-        (self.alpha_d * w, self.alpha_d * self.inv_h * dw)
+    #[inline(always)]
+    fn value_and_derivative_lanes<T: Lane>(&self, r: T) -> (T, T) {
+        let c = |x| r.splat(x);
+        let q = r * c(self.inv_h);
+        let t = (c(2.0) - q).max(c(0.0));
+        let s = (c(1.0) - q).max(c(0.0));
+        let w = c(0.25) * t * t * t - s * s * s;
+        let dw = c(3.0) * s * s - c(0.75) * t * t;
+        // `α_d / h` is one constant, as `α_d * inv_h * dw` groups it.
+        (c(self.alpha_d) * w, c(self.alpha_d * self.inv_h) * dw)
     }
 
     /// Eq. 6 as in [`Kernel::value_and_derivative`], in `f32`.

@@ -1,5 +1,6 @@
 //! The kernel trait shared by every 2D smoothing kernel.
 
+use crate::Lane;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -41,8 +42,13 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug {
     /// (so that it vectorises) and relies on far ones adding nothing.
     #[inline]
     fn value_and_derivative(&self, r: f64) -> (f64, f64) {
-        (self.value(r), self.derivative(r))
+        self.value_and_derivative_lanes(r)
     }
+
+    /// [`Kernel::value_and_derivative`] for one distance or for several in
+    /// SIMD lanes ([`Lane`]): the same operations in the same order, so
+    /// that each lane has the scalar result's bits.
+    fn value_and_derivative_lanes<T: Lane>(&self, r: T) -> (T, T);
 
     /// [`Kernel::value_and_derivative`] in `f32`, for the fluid's
     /// single-precision pair loop: the same formula with the constants

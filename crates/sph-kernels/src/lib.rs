@@ -18,6 +18,7 @@ mod cubic_spline;
 mod error;
 mod grid_box;
 mod kernel;
+mod lanes;
 mod neighbour_list;
 mod parallel_copy;
 mod permutation;
@@ -31,6 +32,9 @@ pub use cubic_spline::CubicSpline;
 pub use error::NeighbourError;
 pub use grid_box::{GridBox, shift_once};
 pub use kernel::{Kernel, KernelKind};
+#[cfg(target_arch = "x86_64")]
+pub use lanes::F64x8;
+pub use lanes::Lane;
 pub use neighbour_list::{NeighbourList, SkinTracker};
 pub use parallel_copy::parallel_copy;
 pub use permutation::Permutation;

@@ -1,6 +1,6 @@
 //! The 2D Wendland C2 kernel.
 
-use crate::Kernel;
+use crate::{Kernel, Lane};
 use std::f64::consts::PI;
 
 /// Wendland's C2 kernel in 2D with support `2h` (Dehnen & Aly 2012 scaling):
@@ -72,15 +72,16 @@ impl Kernel for WendlandC2 {
         self.alpha_d * self.inv_h * Self::shape_derivative(r * self.inv_h)
     }
 
-    #[inline]
-    fn value_and_derivative(&self, r: f64) -> (f64, f64) {
-        let q = r * self.inv_h;
+    #[inline(always)]
+    fn value_and_derivative_lanes<T: Lane>(&self, r: T) -> (T, T) {
+        let c = |x| r.splat(x);
+        let q = r * c(self.inv_h);
         // Branch-free: `t` is clamped at 0, so both vanish from q = 2 on.
-        let t = (1.0 - 0.5 * q).max(0.0);
+        let t = (c(1.0) - c(0.5) * q).max(c(0.0));
         let t3 = t * t * t;
         (
-            self.alpha_d * t3 * t * (2.0 * q + 1.0),
-            self.alpha_d * self.inv_h * (-5.0 * q * t3),
+            c(self.alpha_d) * t3 * t * (c(2.0) * q + c(1.0)),
+            c(self.alpha_d * self.inv_h) * (c(-5.0) * q * t3),
         )
     }
 
