@@ -103,16 +103,17 @@ impl NeighbourLanes {
     #[inline(always)]
     pub unsafe fn gather_avx512(packed: &[PairInput], chunk: &[u32], own: u32) -> Self {
         // SAFETY: the caller guarantees AVX-512F.
-        let f = unsafe { Self::transpose_avx512(packed, chunk, own) }.map(F64x8::to_array);
+        let [x, y, vx, vy, rho, mass, p_rho2, r_art] =
+            unsafe { Self::transpose_avx512(packed, chunk, own) };
         Self {
-            x: f[0],
-            y: f[1],
-            vx: f[2],
-            vy: f[3],
-            rho: f[4],
-            mass: f[5],
-            p_rho2: f[6],
-            r_art: f[7],
+            x: x.to_array(),
+            y: y.to_array(),
+            vx: vx.to_array(),
+            vy: vy.to_array(),
+            rho: rho.to_array(),
+            mass: mass.to_array(),
+            p_rho2: p_rho2.to_array(),
+            r_art: r_art.to_array(),
         }
     }
 
@@ -128,50 +129,22 @@ impl NeighbourLanes {
         use std::arch::x86_64::*;
         debug_assert!(chunk.len() <= LANES);
         let p = lane_inputs(packed, chunk, own);
-        let row = |l: usize| {
-            // SAFETY: `PairInput` is `repr(C, align(64))` and eight `f64`s,
-            // so `p[l]` is a valid, aligned 64-byte load; AVX-512F as above.
-            unsafe { _mm512_load_pd(p[l] as *const PairInput as *const f64) }
+        // SAFETY: `PairInput` is `repr(C, align(64))` and eight `f64`s, so
+        // each `p[l]` is a valid, aligned 64-byte load; the caller
+        // guarantees AVX-512F.
+        let row = |l: usize| unsafe {
+            F64x8::from_register(_mm512_load_pd(p[l] as *const PairInput as *const f64))
         };
-        // SAFETY (for every intrinsic below): the caller guarantees AVX-512F.
-        unsafe {
-            let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
-            let (r4, r5, r6, r7) = (row(4), row(5), row(6), row(7));
-            // Pairs of rows interleaved: t0 = [r0.0, r1.0, r0.2, r1.2, …].
-            let t0 = _mm512_unpacklo_pd(r0, r1);
-            let t1 = _mm512_unpackhi_pd(r0, r1);
-            let t2 = _mm512_unpacklo_pd(r2, r3);
-            let t3 = _mm512_unpackhi_pd(r2, r3);
-            let t4 = _mm512_unpacklo_pd(r4, r5);
-            let t5 = _mm512_unpackhi_pd(r4, r5);
-            let t6 = _mm512_unpacklo_pd(r6, r7);
-            let t7 = _mm512_unpackhi_pd(r6, r7);
-            // Four rows: u0 = [r0..r3 field 0, r0..r3 field 4].
-            let lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-            let hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-            let u0 = _mm512_permutex2var_pd(t0, lo, t2);
-            let u1 = _mm512_permutex2var_pd(t0, hi, t2);
-            let u2 = _mm512_permutex2var_pd(t1, lo, t3);
-            let u3 = _mm512_permutex2var_pd(t1, hi, t3);
-            let u4 = _mm512_permutex2var_pd(t4, lo, t6);
-            let u5 = _mm512_permutex2var_pd(t4, hi, t6);
-            let u6 = _mm512_permutex2var_pd(t5, lo, t7);
-            let u7 = _mm512_permutex2var_pd(t5, hi, t7);
-            // Eight rows: the low halves of u0 and u4 are field 0, the high
-            // halves field 4, and so on.
-            let low = |a, b| F64x8::from_register(_mm512_shuffle_f64x2::<0x44>(a, b));
-            let high = |a, b| F64x8::from_register(_mm512_shuffle_f64x2::<0xEE>(a, b));
-            [
-                low(u0, u4),
-                low(u2, u6),
-                low(u1, u5),
-                low(u3, u7),
-                high(u0, u4),
-                high(u2, u6),
-                high(u1, u5),
-                high(u3, u7),
-            ]
-        }
+        F64x8::transpose([
+            row(0),
+            row(1),
+            row(2),
+            row(3),
+            row(4),
+            row(5),
+            row(6),
+            row(7),
+        ])
     }
 }
 

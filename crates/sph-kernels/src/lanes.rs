@@ -107,6 +107,54 @@ mod avx512 {
             Self(unsafe { _mm512_set1_pd(x) })
         }
 
+        /// The 8 × 8 transpose: lane `l` of output `k` is lane `k` of
+        /// `rows[l]`. 24 shuffles (`vunpcklpd`/`vunpckhpd`, `vpermt2pd`,
+        /// `vshuff64x2`); values are moved, never rounded.
+        #[inline(always)]
+        pub fn transpose(rows: [F64x8; 8]) -> [F64x8; 8] {
+            let [r0, r1, r2, r3, r4, r5, r6, r7] = rows;
+            let (r0, r1, r2, r3) = (r0.0, r1.0, r2.0, r3.0);
+            let (r4, r5, r6, r7) = (r4.0, r5.0, r6.0, r7.0);
+            // SAFETY (every intrinsic): a value exists only on a CPU with
+            // AVX-512F.
+            unsafe {
+                // Pairs of rows interleaved: t0 = [r0.0, r1.0, r0.2, r1.2, …].
+                let t0 = _mm512_unpacklo_pd(r0, r1);
+                let t1 = _mm512_unpackhi_pd(r0, r1);
+                let t2 = _mm512_unpacklo_pd(r2, r3);
+                let t3 = _mm512_unpackhi_pd(r2, r3);
+                let t4 = _mm512_unpacklo_pd(r4, r5);
+                let t5 = _mm512_unpackhi_pd(r4, r5);
+                let t6 = _mm512_unpacklo_pd(r6, r7);
+                let t7 = _mm512_unpackhi_pd(r6, r7);
+                // Four rows: u0 = [r0..r3 lane 0, r0..r3 lane 4].
+                let lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+                let hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+                let u0 = _mm512_permutex2var_pd(t0, lo, t2);
+                let u1 = _mm512_permutex2var_pd(t0, hi, t2);
+                let u2 = _mm512_permutex2var_pd(t1, lo, t3);
+                let u3 = _mm512_permutex2var_pd(t1, hi, t3);
+                let u4 = _mm512_permutex2var_pd(t4, lo, t6);
+                let u5 = _mm512_permutex2var_pd(t4, hi, t6);
+                let u6 = _mm512_permutex2var_pd(t5, lo, t7);
+                let u7 = _mm512_permutex2var_pd(t5, hi, t7);
+                // Eight rows: the low halves of u0 and u4 are lane 0, the
+                // high halves lane 4, and so on.
+                let low = |a, b| Self(_mm512_shuffle_f64x2::<0x44>(a, b));
+                let high = |a, b| Self(_mm512_shuffle_f64x2::<0xEE>(a, b));
+                [
+                    low(u0, u4),
+                    low(u2, u6),
+                    low(u1, u5),
+                    low(u3, u7),
+                    high(u0, u4),
+                    high(u2, u6),
+                    high(u1, u5),
+                    high(u3, u7),
+                ]
+            }
+        }
+
         /// The eight lanes in order.
         #[inline(always)]
         pub fn to_array(self) -> [f64; 8] {
@@ -271,5 +319,11 @@ mod tests {
         );
         let floor = va.splat(0.5);
         check("max", va.max(floor), &|x, _| Lane::max(x, 0.5));
+        let rows: [F64x8; 8] =
+            std::array::from_fn(|l| load(std::array::from_fn(|k| (10 * l + k) as f64)));
+        for (k, column) in F64x8::transpose(rows).iter().enumerate() {
+            let want: [f64; 8] = std::array::from_fn(|l| (10 * l + k) as f64);
+            assert_eq!(column.to_array(), want, "transposed lane {k}");
+        }
     }
 }
