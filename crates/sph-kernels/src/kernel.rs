@@ -35,7 +35,8 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug {
         }
     }
 
-    /// `(W(r), dW/dr)` together; kernels override it to share the work.
+    /// `(W(r), dW/dr)` together, from [`Kernel::value_and_derivative_lanes`]
+    /// with one lane, where each kernel shares the work between the two.
     ///
     /// Both must be exactly zero from the support radius on: the fluid's
     /// pair loop evaluates every listed neighbour without a cut-off test
