@@ -8,6 +8,7 @@
 //! the neighbour search amortised over the steps), as in `summary.json`.
 
 use crate::case::{self, Case};
+use crate::core_probe::{self, CoreProbes};
 use anyhow::{Context, Result};
 use serde::Serialize;
 use sph_waves::bodies::fluid::{PhaseTimes, Solver};
@@ -38,6 +39,9 @@ pub struct BenchResult {
     pub threads: usize,
     /// The timed steps' wall seconds by phase.
     pub phase_seconds: PhaseTimes,
+    /// How much of a core the process got just before and after the timed
+    /// steps.
+    pub core_probes: CoreProbes,
 }
 
 /// What [`time_steps`] measured.
@@ -78,11 +82,13 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
     anyhow::ensure!(steps > 0, "--steps must be at least 1");
     let built = case::build(case)?;
     let (mut solver, mut flume) = (built.solver, built.flume);
+    let (timed, core_probes) =
+        core_probe::around(|| time_steps(&mut solver, &mut flume, WARM_UP, steps));
     let Timed {
         evaluations,
         wall_seconds,
         phases,
-    } = time_steps(&mut solver, &mut flume, WARM_UP, steps)?;
+    } = timed?;
     let fluid_particles = solver.particles().len();
     Ok(BenchResult {
         case: case.name.clone(),
@@ -94,6 +100,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
         particle_evaluations_per_second: fluid_particles as f64 * evaluations as f64 / wall_seconds,
         threads: rayon::current_num_threads(),
         phase_seconds: phases,
+        core_probes,
     })
 }
 
@@ -101,7 +108,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
 pub fn format_bench(r: &BenchResult) -> String {
     let mut out = format!(
         "case        {}\nparticles   {} fluid, {} boundary\nsteps       {} ({} evaluations, after {WARM_UP} untimed)\n\
-         wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\n",
+         wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\ncore probe  {}\n",
         r.case,
         r.fluid_particles,
         r.boundary_particles,
@@ -109,7 +116,8 @@ pub fn format_bench(r: &BenchResult) -> String {
         r.evaluations,
         r.wall_seconds,
         r.particle_evaluations_per_second,
-        r.threads
+        r.threads,
+        r.core_probes.text()
     );
     out += &format_phases(&r.phase_seconds, r.wall_seconds);
     out
@@ -205,6 +213,7 @@ pub fn format_summary(medians: &[BenchMedian]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core_probe::CoreProbe;
 
     #[test]
     fn a_bench_counts_its_own_steps_and_particles() {
@@ -226,6 +235,10 @@ mod tests {
     }
 
     fn result(threads: usize, rate: f64) -> BenchResult {
+        let probe = CoreProbe {
+            latency_ns: 1.0,
+            throughput_ns: 0.5,
+        };
         BenchResult {
             case: "x".into(),
             fluid_particles: 1,
@@ -236,6 +249,10 @@ mod tests {
             particle_evaluations_per_second: rate,
             threads,
             phase_seconds: PhaseTimes::default(),
+            core_probes: CoreProbes {
+                before: probe,
+                after: probe,
+            },
         }
     }
 

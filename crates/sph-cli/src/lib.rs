@@ -5,6 +5,7 @@
 
 pub mod bench;
 pub mod case;
+pub mod core_probe;
 pub mod output;
 pub mod overrides;
 pub mod run;

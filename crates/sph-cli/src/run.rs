@@ -1,6 +1,7 @@
 //! Running a case: the time loop, its outputs and its progress bar.
 
 use crate::case::{Case, build};
+use crate::core_probe::{CoreProbe, CoreProbes};
 use crate::output::lines::LineFiles;
 use crate::output::probes;
 use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
@@ -70,6 +71,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     };
 
     let bar = progress_bar(case.time.end, opts.quiet);
+    let probe_before = CoreProbe::measure();
     let started = Instant::now();
     let first_step = run.solver.clock().step;
     let mut failure = None;
@@ -110,6 +112,10 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     bar.finish_and_clear();
     let earlier = run.earlier;
     let wall = earlier.wall_seconds + started.elapsed().as_secs_f64();
+    let core_probes = CoreProbes {
+        before: probe_before,
+        after: CoreProbe::measure(),
+    };
     let clock = run.solver.clock();
     let timed_steps = earlier.timed_steps + (clock.step - first_step);
     let nf = run.solver.particles().len();
@@ -128,6 +134,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         phase_seconds: earlier.phases_with(run.solver.phase_times()),
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
+        core_probes: Some(core_probes),
         exit_state: match (&failure, interrupted) {
             (Some(_), _) => "failed",
             (None, true) => "interrupted",

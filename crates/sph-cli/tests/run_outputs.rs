@@ -49,6 +49,13 @@ fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
         (1..=steps).contains(&builds),
         "{builds} builds in {steps} steps"
     );
+    // The core probes read before and after the time loop.
+    for when in ["before", "after"] {
+        for probe in ["latency_ns", "throughput_ns"] {
+            let ns = summary["core_probes"][when][probe].as_f64().unwrap();
+            assert!(ns > 0.0 && ns.is_finite(), "{when} {probe}: {ns}");
+        }
+    }
     // The resolved case reads back as a case.
     sph_cli::case::load_case_file(&out.join("case.ron")).unwrap();
     // The last snapshot holds every field, fluid first.

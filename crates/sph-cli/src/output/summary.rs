@@ -1,5 +1,6 @@
 //! `summary.json`: what the run did and how fast.
 
+use crate::core_probe::CoreProbes;
 use serde::{Deserialize, Serialize};
 use sph_waves::bodies::fluid::PhaseTimes;
 use std::path::Path;
@@ -53,6 +54,11 @@ pub struct Summary {
     pub snapshots: usize,
     /// Threads used.
     pub threads: usize,
+    /// How much of a core the process got at the start and the end of this
+    /// invocation's time loop (`core_probe.rs`): a slow machine, not slow
+    /// code, when these are high. Absent from older files.
+    #[serde(default)]
+    pub core_probes: Option<CoreProbes>,
     /// `completed`, `interrupted` or `failed`.
     pub exit_state: String,
     /// The error, when failed.
