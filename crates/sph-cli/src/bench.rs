@@ -42,6 +42,8 @@ pub struct BenchResult {
     /// How much of a core the process got just before and after the timed
     /// steps.
     pub core_probes: CoreProbes,
+    /// The processor (`cpu.rs`), when known.
+    pub cpu: Option<String>,
 }
 
 /// What [`time_steps`] measured.
@@ -101,6 +103,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
         threads: rayon::current_num_threads(),
         phase_seconds: phases,
         core_probes,
+        cpu: crate::cpu::description(),
     })
 }
 
@@ -108,7 +111,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
 pub fn format_bench(r: &BenchResult) -> String {
     let mut out = format!(
         "case        {}\nparticles   {} fluid, {} boundary\nsteps       {} ({} evaluations, after {WARM_UP} untimed)\n\
-         wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\ncore probe  {}\n",
+         wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\ncore probe  {}\ncpu         {}\n",
         r.case,
         r.fluid_particles,
         r.boundary_particles,
@@ -117,7 +120,8 @@ pub fn format_bench(r: &BenchResult) -> String {
         r.wall_seconds,
         r.particle_evaluations_per_second,
         r.threads,
-        r.core_probes.text()
+        r.core_probes.text(),
+        r.cpu.as_deref().unwrap_or("unknown")
     );
     out += &format_phases(&r.phase_seconds, r.wall_seconds);
     out
@@ -253,6 +257,7 @@ mod tests {
                 before: probe,
                 after: probe,
             },
+            cpu: None,
         }
     }
 

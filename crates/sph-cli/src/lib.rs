@@ -6,6 +6,7 @@
 pub mod bench;
 pub mod case;
 pub mod core_probe;
+pub mod cpu;
 pub mod output;
 pub mod overrides;
 pub mod run;

@@ -135,6 +135,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
         core_probes: Some(core_probes),
+        cpu: crate::cpu::description(),
         exit_state: match (&failure, interrupted) {
             (Some(_), _) => "failed",
             (None, true) => "interrupted",

@@ -56,6 +56,9 @@ fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
             assert!(ns > 0.0 && ns.is_finite(), "{when} {probe}: {ns}");
         }
     }
+    if cfg!(target_os = "linux") {
+        assert!(summary["cpu"].is_string(), "{}", summary["cpu"]);
+    }
     // The resolved case reads back as a case.
     sph_cli::case::load_case_file(&out.join("case.ron")).unwrap();
     // The last snapshot holds every field, fluid first.

@@ -59,6 +59,10 @@ pub struct Summary {
     /// code, when these are high. Absent from older files.
     #[serde(default)]
     pub core_probes: Option<CoreProbes>,
+    /// The processor (`cpu.rs`): its name, family, model and stepping.
+    /// Absent from older files.
+    #[serde(default)]
+    pub cpu: Option<String>,
     /// `completed`, `interrupted` or `failed`.
     pub exit_state: String,
     /// The error, when failed.
