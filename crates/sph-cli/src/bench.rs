@@ -254,8 +254,8 @@ mod tests {
             threads,
             phase_seconds: PhaseTimes::default(),
             core_probes: CoreProbes {
-                before: probe,
-                after: probe,
+                before: vec![probe],
+                after: vec![probe],
             },
             cpu: None,
         }

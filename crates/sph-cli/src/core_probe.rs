@@ -15,8 +15,10 @@
 //!   (a hyperthread sibling). The latency probe barely notices such a
 //!   neighbour; the pair loop, which is bound by the arithmetic units, does.
 //!
-//! Compare probes only on one machine: the cycles a link takes differ
-//! between processors.
+//! Each thread of the pool reads both probes at once, so a core that is
+//! shared shows as such when the other is not. Compare probes only on one
+//! machine: the cycles a link takes differ between processors (`cpu.rs`
+//! names the processor).
 
 use serde::{Deserialize, Serialize};
 use std::hint::black_box;
@@ -54,31 +56,47 @@ impl CoreProbe {
     }
 }
 
-/// The probes before and after some work.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The probes on every thread of the current rayon pool, all at once, so
+/// each reads its core under the load the work puts on the machine (one
+/// core of two can be shared when the other is not).
+pub fn measure_each_thread() -> Vec<CoreProbe> {
+    rayon::broadcast(|_| CoreProbe::measure())
+}
+
+/// The probes before and after some work, one a thread of the pool.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CoreProbes {
     /// Measured before the work.
-    pub before: CoreProbe,
+    pub before: Vec<CoreProbe>,
     /// Measured after it.
-    pub after: CoreProbe,
+    pub after: Vec<CoreProbe>,
 }
 
 impl CoreProbes {
-    /// The line `sph-cli bench` prints.
+    /// The line `sph-cli bench` prints: each probe's readings, thread by
+    /// thread, before and after.
     pub fn text(&self) -> String {
-        let (b, a) = (self.before, self.after);
+        let readings = |probes: &[CoreProbe], ns: fn(&CoreProbe) -> f64| {
+            let v: Vec<String> = probes.iter().map(|p| format!("{:.3}", ns(p))).collect();
+            v.join(" ")
+        };
+        let (b, a) = (&self.before, &self.after);
         format!(
-            "latency {:.3} / {:.3} ns, throughput {:.3} / {:.3} ns a multiply-add (before / after; lower is faster)",
-            b.latency_ns, a.latency_ns, b.throughput_ns, a.throughput_ns
+            "latency {} / {} ns, throughput {} / {} ns a multiply-add (before / after, a thread each; lower is faster)",
+            readings(b, |p| p.latency_ns),
+            readings(a, |p| p.latency_ns),
+            readings(b, |p| p.throughput_ns),
+            readings(a, |p| p.throughput_ns),
         )
     }
 }
 
-/// [`CoreProbe::measure`] before and after `work`, and what `work` returned.
+/// [`measure_each_thread`] before and after `work`, and what `work`
+/// returned.
 pub fn around<T>(work: impl FnOnce() -> T) -> (T, CoreProbes) {
-    let before = CoreProbe::measure();
+    let before = measure_each_thread();
     let out = work();
-    let after = CoreProbe::measure();
+    let after = measure_each_thread();
     (out, CoreProbes { before, after })
 }
 
@@ -116,9 +134,14 @@ mod tests {
 
     #[test]
     fn the_probes_run_the_work_between_their_two_readings() {
-        let (out, probes) = around(|| 42);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let (out, probes) = pool.install(|| around(|| 42));
         assert_eq!(out, 42);
-        for p in [probes.before, probes.after] {
+        assert_eq!((probes.before.len(), probes.after.len()), (2, 2));
+        for p in probes.before.iter().chain(&probes.after) {
             // A link is a few cycles: far above a picosecond at any clock,
             // and far below a microsecond unless the chains were not run as
             // written (folded away, or the work taken into the slices).

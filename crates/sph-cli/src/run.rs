@@ -1,7 +1,7 @@
 //! Running a case: the time loop, its outputs and its progress bar.
 
 use crate::case::{Case, build};
-use crate::core_probe::{CoreProbe, CoreProbes};
+use crate::core_probe::{CoreProbes, measure_each_thread};
 use crate::output::lines::LineFiles;
 use crate::output::probes;
 use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
@@ -71,7 +71,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     };
 
     let bar = progress_bar(case.time.end, opts.quiet);
-    let probe_before = CoreProbe::measure();
+    let probe_before = measure_each_thread();
     let started = Instant::now();
     let first_step = run.solver.clock().step;
     let mut failure = None;
@@ -114,7 +114,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let wall = earlier.wall_seconds + started.elapsed().as_secs_f64();
     let core_probes = CoreProbes {
         before: probe_before,
-        after: CoreProbe::measure(),
+        after: measure_each_thread(),
     };
     let clock = run.solver.clock();
     let timed_steps = earlier.timed_steps + (clock.step - first_step);

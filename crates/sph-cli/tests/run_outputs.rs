@@ -51,8 +51,10 @@ fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
     );
     // The core probes read before and after the time loop.
     for when in ["before", "after"] {
+        let probes = summary["core_probes"][when].as_array().unwrap();
+        assert_eq!(probes.len(), 1, "one a thread");
         for probe in ["latency_ns", "throughput_ns"] {
-            let ns = summary["core_probes"][when][probe].as_f64().unwrap();
+            let ns = probes[0][probe].as_f64().unwrap();
             assert!(ns > 0.0 && ns.is_finite(), "{when} {probe}: {ns}");
         }
     }
