@@ -1,18 +1,17 @@
 //! How much of a core this process gets right now, so that timings taken on
 //! a shared virtual machine can be told apart from changes in the code.
 //!
-//! On a virtual machine the same binary can run two or three times slower
-//! from one hour to the next, often with no stolen time reported
-//! (docs/performance.md, step 18). Two probes tell the two usual causes
-//! apart:
+//! On a shared virtual machine the same binary can run a third slower from
+//! one run to the next with no stolen time reported (docs/performance.md,
+//! step 18). Two probes tell the two usual causes apart:
 //! - **latency**: a chain of dependent `f64` multiply–adds. Each link waits
 //!   for the one before, so a link takes a fixed number of cycles and
 //!   follows the clock the core runs at.
 //! - **throughput**: sixteen such chains side by side (the compiler packs
-//!   them two to an SSE2 register). They keep the
-//!   arithmetic units busy, so a link takes a fraction of a cycle, and twice
-//!   as long when another virtual machine's thread shares the physical core
-//!   (a hyperthread sibling). The latency probe barely notices such a
+//!   them two to an SSE2 register). They keep the arithmetic units busy, so
+//!   a link takes a fraction of a cycle, and twice as long when another
+//!   virtual machine's thread shares the physical core (a hyperthread
+//!   sibling). The latency probe barely notices such a
 //!   neighbour; the pair loop, which is bound by the arithmetic units, does.
 //!
 //! Each thread of the pool reads both probes at once, so a core that is
@@ -46,7 +45,7 @@ pub struct CoreProbe {
 }
 
 impl CoreProbe {
-    /// Both probes, about 30 ms at the slowest machine seen here.
+    /// Both probes, about 20 ms at the slowest readings seen here.
     pub fn measure() -> Self {
         Self {
             latency_ns: fastest_slice(chains::<1>) / f64::from(LINKS) * 1e9,

@@ -1,9 +1,10 @@
 //! Which processor a run or a bench ran on, for `summary.json`.
 //!
-//! Cloud machines name many processor generations alike ("Intel(R) Xeon(R)
-//! Processor @ 2.00GHz" was both a Skylake and a much faster later core on
-//! this project's machine, docs/performance.md, step 18), so the family,
-//! model and stepping go with the name.
+//! Cloud machines name processor generations alike: on this project's
+//! machine "Intel(R) Xeon(R) Processor @ 2.00GHz" was a Skylake-SP and,
+//! by its larger L2 cache, a later generation that ran the same binary
+//! about twice as fast (docs/performance.md, step 18). So the family, model
+//! and stepping go with the name.
 
 /// The processor as `/proc/cpuinfo` describes its first core: "NAME
 /// (family F, model M, stepping S)"; none where that file is missing or
