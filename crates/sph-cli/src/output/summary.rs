@@ -54,9 +54,9 @@ pub struct Summary {
     pub snapshots: usize,
     /// Threads used.
     pub threads: usize,
-    /// How much of a core the process got at the start and the end of this
-    /// invocation's time loop (`core_probe.rs`): a slow machine, not slow
-    /// code, when these are high. Absent from older files.
+    /// How much of its core each thread of the pool got at the start and
+    /// the end of this invocation's time loop (`core_probe.rs`): a slow
+    /// machine, not slow code, when these are high. Absent from older files.
     #[serde(default)]
     pub core_probes: Option<CoreProbes>,
     /// The processor (`cpu.rs`): its name, family, model and stepping.
