@@ -871,8 +871,9 @@ impl Coupling for Bodies {
             }
         }
         self.chunks = chunks;
+        let weights = stage.settings.integrator.load_weights();
         for (body, &(force, torque)) in self.bodies.iter_mut().zip(&loads) {
-            body.record_stage_load(stage.index, force, torque);
+            body.record_stage_load(stage.index, weights, force, torque);
         }
         self.loads = loads;
         for (body, dy) in self

@@ -104,23 +104,22 @@ pub struct RigidBody {
     pub cog0: DVec2,
     /// Its boundary particles, as a range of the boundary arrays.
     pub particles: Range<usize>,
-    /// Hydrodynamic force (Eq. 13) at the last evaluation (one RK4 stage).
+    /// Hydrodynamic force (Eq. 13) at the last evaluation (one stage).
     pub fluid_force: DVec2,
     /// Torque about the centre of gravity at the last evaluation.
     pub fluid_torque: f64,
-    /// The force over the last complete step: the RK4-weighted mean of its
-    /// four stage forces, `(F1 + 2F2 + 2F3 + F4)/6`. This is the force that
-    /// changed the body's momentum (and, reversed, the fluid's) in that step,
-    /// so it is the one to report; a single stage's force can be biased.
+    /// The force over the last complete step: the integrator's weighted mean
+    /// of its stage forces, `(F1 + 2F2 + 2F3 + F4)/6` with RK4 and the
+    /// second (midpoint) stage's with the symplectic integrator. This is
+    /// the force that changed the body's momentum (and, reversed, the
+    /// fluid's) in that step, so it is the one to report; a single stage's
+    /// force can be biased.
     pub step_force: DVec2,
-    /// The RK4-weighted torque over the last complete step.
+    /// The same weighted mean of the torque.
     pub step_torque: f64,
     stage_force: DVec2,
     stage_torque: f64,
 }
-
-/// RK4 weights of the four stages in the step's mean.
-const STAGE_WEIGHTS: [f64; 4] = [1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0];
 
 impl RigidBody {
     /// The acceleration of a prescribed body's centre of gravity at `t`, by
@@ -167,18 +166,27 @@ impl RigidBody {
         }
     }
 
-    /// Records the force and torque of RK stage `stage` (0–3).
-    pub(crate) fn record_stage_load(&mut self, stage: usize, force: DVec2, torque: f64) {
+    /// Records the force and torque of stage `stage` of a step whose
+    /// stages weigh `weights` in its mean load
+    /// ([`sph_fluid::IntegratorKind::load_weights`]).
+    pub(crate) fn record_stage_load(
+        &mut self,
+        stage: usize,
+        weights: &[f64],
+        force: DVec2,
+        torque: f64,
+    ) {
         self.fluid_force = force;
         self.fluid_torque = torque;
-        let w = STAGE_WEIGHTS[stage.min(3)];
+        let last = weights.len() - 1;
+        let w = weights[stage.min(last)];
         if stage == 0 {
             self.stage_force = DVec2::ZERO;
             self.stage_torque = 0.0;
         }
         self.stage_force += w * force;
         self.stage_torque += w * torque;
-        if stage == 3 {
+        if stage == last {
             self.step_force = self.stage_force;
             self.step_torque = self.stage_torque;
         }

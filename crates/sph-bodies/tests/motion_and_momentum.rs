@@ -5,7 +5,7 @@ mod common;
 
 use common::{laws, setup};
 use sph_bodies::fluid::kernels::DVec2;
-use sph_bodies::fluid::{FluidSettings, Particles};
+use sph_bodies::fluid::{FluidSettings, IntegratorKind, Particles};
 use sph_bodies::{
     BodySpec, BoundarySettings, Dof, ForceLaw, Shape, SinusoidalMotion, lattice_in_box, rotate,
 };
@@ -72,15 +72,34 @@ fn prescribed_motion_moves_particles_exactly() {
 
 /// With no gravity and no walls, a free body and the fluid around it keep
 /// their total linear momentum: every pair force is applied to both sides in
-/// the same RK4 stages. The bound, 1e-12 of Σ m|u|, is rounding over 150
-/// steps; a missing reaction would show at the size of the body's momentum.
+/// the same stages, with RK4 and with the symplectic integrator (whose
+/// fluid and body take their velocities from the same midpoint stage). The
+/// bound, 1e-12 of Σ m|u|, is rounding over 150 steps; a missing reaction
+/// would show at the size of the body's momentum.
 #[test]
 fn free_body_and_fluid_conserve_momentum() {
-    for (name, law) in laws() {
+    for integrator in [IntegratorKind::Rk4, IntegratorKind::Symplectic] {
+        for (law_name, law) in laws() {
+            free_body_and_fluid_conserve_momentum_with(
+                integrator,
+                &format!("{integrator:?}, {law_name}"),
+                law,
+            );
+        }
+    }
+}
+
+fn free_body_and_fluid_conserve_momentum_with(
+    integrator: IntegratorKind,
+    name: &str,
+    law: ForceLaw,
+) {
+    {
         let settings = FluidSettings {
             dx: 0.01,
             c0: 20.0,
             gravity: DVec2::ZERO,
+            integrator,
             ..FluidSettings::default()
         };
         let shape = Shape::Box {
@@ -144,6 +163,13 @@ fn free_body_and_fluid_conserve_momentum() {
                 (bp.pos[k] - (s.cog + rotate(bp.local[k], s.angle))).length() < 1e-12,
                 "rigid"
             );
+        }
+        // The step's load is the weighted mean of its stages': with the
+        // symplectic integrator, the midpoint stage's alone.
+        let body = &bodies.bodies()[0];
+        if integrator == IntegratorKind::Symplectic {
+            assert_eq!(body.step_force, body.fluid_force, "{name}");
+            assert_eq!(body.step_torque, body.fluid_torque, "{name}");
         }
     }
 }

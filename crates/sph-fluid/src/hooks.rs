@@ -10,7 +10,8 @@ use sph_kernels::{CellGrid, GridBox, Permutation};
 pub struct Stage<'a> {
     /// Time of the stage.
     pub time: f64,
-    /// Which RK stage (0–3), for diagnostics.
+    /// Which evaluation of the step: 0–3 with RK4, 0–1 with the symplectic
+    /// integrator (`settings.integrator`).
     pub index: usize,
     /// Fluid particles at the stage's state.
     pub particles: &'a Particles,

@@ -10,7 +10,7 @@
 //! | Tait equation of state, Eq. 9 | [`Tait`] |
 //! | Lo & Shao viscosity, Eq. 10 | [`viscosity::LoShao`] |
 //! | Shepard filter, Eq. 7–8 | [`shepard::shepard_sums`], [`shepard::ShepardSum`] |
-//! | RK4 | [`Solver::step`] |
+//! | RK4 (the paper's), or symplectic position Verlet | [`Solver::step`], [`IntegratorKind`] |
 //!
 //! It stands on [`sph_kernels`] and names no crate above it; boundaries,
 //! bodies and sponges take part through the [`Coupling`] trait.
@@ -38,6 +38,7 @@ pub mod shepard;
 pub mod shifting;
 mod solver;
 mod stage_update;
+mod symplectic;
 mod timestep;
 pub mod viscosity;
 

@@ -20,18 +20,19 @@ const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
 const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
 
 /// The state at the start of the step and the running weighted sum of the
-/// stage derivatives.
+/// stage derivatives (RK4's; the symplectic step uses the start and the
+/// coupling's ODE buffers only).
 #[derive(Debug, Clone, Default)]
-pub struct Rk4Buffers {
+pub struct StepBuffers {
     pos0: Vec<DVec2>,
     vel0: Vec<DVec2>,
     rho0: Vec<f64>,
     sum_pos: Vec<DVec2>,
     sum_vel: Vec<DVec2>,
     sum_rho: Vec<f64>,
-    ode0: Vec<f64>,
-    ode: Vec<f64>,
-    ode_rates: Vec<f64>,
+    pub(crate) ode0: Vec<f64>,
+    pub(crate) ode: Vec<f64>,
+    pub(crate) ode_rates: Vec<f64>,
     sum_ode: Vec<f64>,
 }
 
@@ -43,7 +44,7 @@ impl Solver {
     /// The step size comes from the limits evaluated on `k1`.
     pub(crate) fn rk4_step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
         let t = self.clock.time;
-        let mut b = std::mem::take(&mut self.rk4);
+        let mut b = std::mem::take(&mut self.buffers);
         let start = Instant::now();
         b.save(
             &self.particles.pos,
@@ -59,7 +60,7 @@ impl Solver {
             let t_stage = t + NODES[stage] * dt_guess;
             let result = self.evaluate(t_stage, stage, coupling, &mut b.ode_rates);
             if let Err(e) = result {
-                self.rk4 = b;
+                self.buffers = b;
                 return Err(e);
             }
             if stage == 0 {
@@ -86,11 +87,11 @@ impl Solver {
             b.ode[k] = b.ode0[k] + dt / 6.0 * b.sum_ode[k];
         }
         coupling.write_ode(t + dt, &b.ode);
-        self.rk4 = b;
+        self.buffers = b;
         Ok(ts.expect("stage 0 chooses the step"))
     }
 
-    fn choose_time_step(&self, coupling: &dyn Coupling) -> TimeStep {
+    pub(crate) fn choose_time_step(&self, coupling: &dyn Coupling) -> TimeStep {
         // One pass for both maxima, in whole chunks per task.
         const CHUNK: usize = 4096;
         let (max_speed2, max_accel2) = self
@@ -128,7 +129,13 @@ impl Solver {
     /// The stage's total accelerations become `previous_accel` (the next
     /// evaluation's `Stage::previous_accel`) by a swap of the two buffers:
     /// the next evaluation writes every `rates.dvel` anew.
-    fn accumulate_and_advance(&mut self, b: &mut Rk4Buffers, w: f64, a: f64, first: bool) {
+    pub(crate) fn accumulate_and_advance(
+        &mut self,
+        b: &mut StepBuffers,
+        w: f64,
+        a: f64,
+        first: bool,
+    ) {
         let bbox = *self.neighbours.bbox();
         let step = Advance { w, a, first };
         let p = &mut self.particles;
@@ -184,7 +191,7 @@ impl Solver {
     /// same operations, in the same order, as a stage update followed by a
     /// separate final pass). The accelerations become `previous_accel` as
     /// in [`Solver::accumulate_and_advance`].
-    fn accumulate_and_finish(&mut self, b: &mut Rk4Buffers, w: f64, c: f64) {
+    fn accumulate_and_finish(&mut self, b: &mut StepBuffers, w: f64, c: f64) {
         let bbox = *self.neighbours.bbox();
         let p = &mut self.particles;
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
@@ -198,11 +205,11 @@ impl Solver {
 
 /// What a stage update walks: the state and running sums it writes, and the
 /// start-of-step state and stage rates it reads.
-fn stage_arrays<'a>(
+pub(crate) fn stage_arrays<'a>(
     pos: &'a mut [DVec2],
     vel: &'a mut [DVec2],
     rho: &'a mut [f64],
-    b: &'a mut Rk4Buffers,
+    b: &'a mut StepBuffers,
     r: &'a FluidRates,
 ) -> (StateArrays<'a>, StartArrays<'a>) {
     (
@@ -294,7 +301,7 @@ impl<T, P: Fn(DVec2, DVec2, f64, f64) -> (f64, T)> EachNewState for Prepare<'_, 
     }
 }
 
-impl Rk4Buffers {
+impl StepBuffers {
     /// Adds `w` times the coupling's ODE rates to their running sum.
     fn accumulate_ode(&mut self, w: f64, first: bool) {
         for k in 0..self.ode_rates.len() {
@@ -303,7 +310,13 @@ impl Rk4Buffers {
         }
     }
 
-    fn save(&mut self, pos: &[DVec2], vel: &[DVec2], rho: &[f64], coupling: &dyn Coupling) {
+    pub(crate) fn save(
+        &mut self,
+        pos: &[DVec2],
+        vel: &[DVec2],
+        rho: &[f64],
+        coupling: &dyn Coupling,
+    ) {
         let n = pos.len();
         self.pos0.resize(n, DVec2::ZERO);
         self.vel0.resize(n, DVec2::ZERO);
@@ -365,7 +378,7 @@ mod tests {
         // One whole step builds the neighbours and moves the particles.
         solver.step(&mut ()).unwrap();
 
-        let mut b = std::mem::take(&mut solver.rk4);
+        let mut b = std::mem::take(&mut solver.buffers);
         b.save(
             &solver.particles.pos,
             &solver.particles.vel,

@@ -351,6 +351,33 @@ pub enum IntegratorKind {
     /// Classical fourth-order Runge–Kutta, four evaluations a step (the paper's).
     #[default]
     Rk4,
+    /// Symplectic position Verlet (Leimkuhler et al. 1996, as in
+    /// DualSPHysics), two evaluations a step and second order: not the
+    /// paper's, and so never the default (docs/fluid.md).
+    Symplectic,
+}
+
+impl IntegratorKind {
+    /// RK4's weights of its four stages in the step's mean load.
+    const RK4_LOAD_WEIGHTS: [f64; 4] = [1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0];
+    /// The symplectic step moves the velocities by its second (midpoint)
+    /// evaluation only.
+    const SYMPLECTIC_LOAD_WEIGHTS: [f64; 2] = [0.0, 1.0];
+
+    /// Rate evaluations a step.
+    pub fn stages(self) -> usize {
+        self.load_weights().len()
+    }
+
+    /// The weight of each evaluation's load (a body's fluid force) in the
+    /// load that changes the momentum over the whole step. They add up
+    /// to 1.
+    pub fn load_weights(self) -> &'static [f64] {
+        match self {
+            Self::Rk4 => &Self::RK4_LOAD_WEIGHTS,
+            Self::Symplectic => &Self::SYMPLECTIC_LOAD_WEIGHTS,
+        }
+    }
 }
 
 /// The time-step limits (Monaghan 1992; Morris et al. 1997):

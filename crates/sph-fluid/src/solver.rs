@@ -4,11 +4,11 @@ use crate::hooks::{Coupling, Stage};
 use crate::neighbours::NeighbourCache;
 use crate::phase_times::{PhaseTimes, seconds_since};
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
-use crate::rk4::Rk4Buffers;
+use crate::rk4::StepBuffers;
 use crate::shepard::{Hydrostatic, ShepardSum, shepard_sums};
 use crate::shifting::{concentration_gradient, shifting_diffusivity};
 use crate::timestep::TimeStep;
-use crate::{DensityFilter, FluidError, FluidSettings, Particles, Shifting, Tait};
+use crate::{DensityFilter, FluidError, FluidSettings, IntegratorKind, Particles, Shifting, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CellGrid, GridBox, NeighbourError};
@@ -21,7 +21,7 @@ pub struct Clock {
     pub time: f64,
     /// Completed steps.
     pub step: u64,
-    /// Rate evaluations so far (four per RK4 step).
+    /// Rate evaluations so far (four per RK4 step, two per symplectic one).
     pub evaluations: u64,
 }
 
@@ -43,7 +43,7 @@ pub struct Solver {
     pub(crate) previous_accel: Vec<DVec2>,
     /// The other buffer of `previous_accel`'s reordering.
     accel_scratch: Vec<DVec2>,
-    pub(crate) rk4: Rk4Buffers,
+    pub(crate) buffers: StepBuffers,
     pub(crate) clock: Clock,
     pub(crate) last_step: Option<TimeStep>,
     shepard_scratch: Vec<ShepardSum>,
@@ -84,7 +84,7 @@ impl Solver {
             rates: FluidRates::default(),
             previous_accel: Vec::new(),
             accel_scratch: Vec::new(),
-            rk4: Rk4Buffers::default(),
+            buffers: StepBuffers::default(),
             clock: Clock::default(),
             last_step: None,
             shepard_scratch: Vec::new(),
@@ -106,7 +106,10 @@ impl Solver {
         if !self.neighbours.is_valid(&self.particles.pos) {
             self.rebuild_sorted(coupling)?;
         }
-        let ts = self.rk4_step(coupling)?;
+        let ts = match self.settings.integrator {
+            IntegratorKind::Rk4 => self.rk4_step(coupling)?,
+            IntegratorKind::Symplectic => self.symplectic_step(coupling)?,
+        };
         self.clock.step += 1;
         self.clock.time += ts.dt;
         match self.settings.density_filter {

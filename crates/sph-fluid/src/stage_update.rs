@@ -1,4 +1,5 @@
-//! The RK4 stage updates, one chunk of particles at a time.
+//! The integrators' stage updates (RK4's and the symplectic step's), one
+//! chunk of particles at a time.
 //!
 //! A stage update is a few multiply-adds a particle over a dozen arrays, so
 //! it is bound by memory and by the work around it: it is written here as
@@ -197,5 +198,37 @@ fn finish_chunk<const PERIODIC: bool>(
         pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
         vel[i] = vel0[i] + c * sum_vel[i];
         rho[i] = rho0[i] + c * sum_rho[i];
+    }
+}
+
+/// The symplectic step's end for one chunk, from the midpoint rates `k`:
+/// `v ← v0 + dt a`, `r ← r0 + dt/2 (v0 + v)`, `ρ ← ρ0 + dt dρ/dt`
+/// (position Verlet's corrector; the running sums are not used).
+pub(crate) fn finish_symplectic(bbox: &GridBox, dt: f64, s: StateArrays<'_>, k: StartArrays<'_>) {
+    if bbox.is_periodic() {
+        finish_symplectic_chunk::<true>(bbox, dt, s, k);
+    } else {
+        finish_symplectic_chunk::<false>(bbox, dt, s, k);
+    }
+}
+
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn finish_symplectic_chunk<const PERIODIC: bool>(
+    bbox: &GridBox,
+    dt: f64,
+    s: StateArrays<'_>,
+    k: StartArrays<'_>,
+) {
+    let n = s.pos.len();
+    let (pos, vel, rho) = (&mut s.pos[..n], &mut s.vel[..n], &mut s.rho[..n]);
+    let (pos0, vel0, rho0) = (&k.pos0[..n], &k.vel0[..n], &k.rho0[..n]);
+    let (dvel, drho) = (&k.dvel[..n], &k.drho[..n]);
+    let half = 0.5 * dt;
+    for i in 0..n {
+        let v = vel0[i] + dt * dvel[i];
+        let x = pos0[i] + half * (vel0[i] + v);
+        pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
+        vel[i] = v;
+        rho[i] = rho0[i] + dt * drho[i];
     }
 }

@@ -1,0 +1,95 @@
+//! Symplectic position Verlet (Leimkuhler, Reich & Skeel 1996; the
+//! `Symplectic` scheme of DualSPHysics), two evaluations a step.
+//!
+//! Not the paper's integrator (RK4, `rk4.rs`), and never the default: a
+//! cheaper choice. Per step it evaluates the rates at the start of the
+//! step and at its midpoint:
+//!
+//! - predictor: `r½ = r0 + dt/2 u0`, `u½ = u0 + dt/2 a0`, `ρ½ = ρ0 + dt/2 dρ0/dt`;
+//! - corrector: `u1 = u0 + dt a½`, `r1 = r0 + dt/2 (u0 + u1)`, `ρ1 = ρ0 + dt dρ½/dt`.
+//!
+//! For positions and velocities this is position Verlet, which is
+//! symplectic (no energy drift on a conservative system) and second order.
+//! The coupling's ODE state (the rigid bodies) is a generic vector that
+//! does not say which entries are positions, so it takes the explicit
+//! midpoint step `y1 = y0 + dt f(y½)` with the same two evaluations, also
+//! second order. That rule is not symplectic: it multiplies an
+//! oscillation's energy by `1 + (ω dt)⁴/4` a step, which at the fluid's
+//! step is nothing for a body (a heave at ω = 10 rad/s with dt = 1e-4 s:
+//! 2.5e-13 a step, 2.5e-7 over a million steps).
+
+use crate::FluidError;
+use crate::hooks::Coupling;
+use crate::phase_times::seconds_since;
+use crate::rk4::{StepBuffers, stage_arrays};
+use crate::solver::Solver;
+use crate::stage_update;
+use crate::timestep::TimeStep;
+use rayon::prelude::*;
+use std::time::Instant;
+
+impl Solver {
+    /// One symplectic step: the predictor from the rates at `t`, the
+    /// corrector from those at `t + dt/2` (module docs). The step size
+    /// comes from the limits evaluated on the first.
+    pub(crate) fn symplectic_step(
+        &mut self,
+        coupling: &mut dyn Coupling,
+    ) -> Result<TimeStep, FluidError> {
+        let t = self.clock.time;
+        let mut b = std::mem::take(&mut self.buffers);
+        let start = Instant::now();
+        b.save(
+            &self.particles.pos,
+            &self.particles.vel,
+            &self.particles.rho,
+            coupling,
+        );
+        self.phases.stage_update += seconds_since(start);
+
+        if let Err(e) = self.evaluate(t, 0, coupling, &mut b.ode_rates) {
+            self.buffers = b;
+            return Err(e);
+        }
+        let ts = self.choose_time_step(coupling);
+        let (dt, half) = (ts.dt, 0.5 * ts.dt);
+        let start = Instant::now();
+        // The predictor is RK4's first stage update with the node dt/2
+        // (its running sums, set with weight 0, are not used).
+        self.accumulate_and_advance(&mut b, 0.0, half, true);
+        advance_ode(&mut b, half);
+        coupling.write_ode(t + half, &b.ode);
+        self.phases.stage_update += seconds_since(start);
+
+        if let Err(e) = self.evaluate(t + half, 1, coupling, &mut b.ode_rates) {
+            self.buffers = b;
+            return Err(e);
+        }
+        let start = Instant::now();
+        self.finish_symplectic(&mut b, dt);
+        advance_ode(&mut b, dt);
+        coupling.write_ode(t + dt, &b.ode);
+        self.phases.stage_update += seconds_since(start);
+        self.buffers = b;
+        Ok(ts)
+    }
+
+    /// The corrector over every particle, from the midpoint rates; the
+    /// accelerations become `previous_accel`, as after an RK4 stage.
+    fn finish_symplectic(&mut self, b: &mut StepBuffers, dt: f64) {
+        let bbox = *self.neighbours.bbox();
+        let p = &mut self.particles;
+        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
+        stage_update::chunks(state, start)
+            .for_each(|(s, k)| stage_update::finish_symplectic(&bbox, dt, s, k));
+        std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
+        self.prepared = None;
+    }
+}
+
+/// `y ← y0 + a f`, `f` the coupling's ODE rates of the last evaluation.
+fn advance_ode(b: &mut StepBuffers, a: f64) {
+    for k in 0..b.ode.len() {
+        b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
+    }
+}
