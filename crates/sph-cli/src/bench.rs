@@ -3,7 +3,7 @@
 //! The case is built as for a run, stepped a few times untimed (the first
 //! neighbour build, the first touch of memory), then stepped `steps` times
 //! on the clock with no output or probes. One particle-evaluation is the
-//! full rate computation of one fluid particle at one RK4 stage (continuity,
+//! full rate computation of one fluid particle at one stage (continuity,
 //! momentum with artificial pressure, viscosity, the solid–fluid forces and
 //! the neighbour search amortised over the steps), as in `summary.json`.
 
@@ -29,7 +29,7 @@ pub struct BenchResult {
     pub boundary_particles: usize,
     /// Timed steps.
     pub steps: u64,
-    /// Timed rate evaluations (4 per RK4 step).
+    /// Timed rate evaluations (4 per RK4 step, 2 per symplectic one).
     pub evaluations: u64,
     /// Wall time of the timed steps, s.
     pub wall_seconds: f64,

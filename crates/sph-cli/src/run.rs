@@ -127,7 +127,10 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         evaluations: clock.evaluations,
         simulated_time: clock.time,
         wall_seconds: wall,
-        particle_evaluations_per_second: 4.0 * timed_steps as f64 * nf as f64 / wall.max(1e-9),
+        particle_evaluations_per_second: case.fluid.integrator.stages() as f64
+            * timed_steps as f64
+            * nf as f64
+            / wall.max(1e-9),
         neighbour_builds: earlier.neighbour_builds + run.solver.neighbour_builds(),
         timed_steps: Some(timed_steps),
         invocations: earlier.invocations + 1,

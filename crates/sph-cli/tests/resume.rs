@@ -145,6 +145,41 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
     );
 }
 
+/// The symplectic integrator through the command line: a resumed run
+/// equals the uninterrupted one bit for bit, two evaluations a step, and
+/// `summary.json`'s throughput counts two a step.
+#[test]
+fn a_symplectic_run_resumes_bit_for_bit_and_counts_two_evaluations_a_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let symplectic = "fluid.integrator=Symplectic";
+    for (dir, t_end) in [(&a, "0.04"), (&b, "0.02")] {
+        let dir = dir.to_str().unwrap();
+        run(&[
+            "demo", "--t-end", t_end, "--out", dir, "--quiet", "--set", symplectic,
+        ]);
+    }
+    let b_dir = b.to_str().unwrap();
+    run(&["run", "--resume", b_dir, "--t-end", "0.04", "--quiet"]);
+    let (whole, resumed) = (summary(&a), summary(&b));
+    assert_eq!(resumed.steps, whole.steps);
+    assert_eq!(whole.evaluations, 2 * whole.steps);
+    let rate = 2.0 * whole.steps as f64 * whole.fluid_particles as f64 / whole.wall_seconds;
+    approx::assert_relative_eq!(
+        whole.particle_evaluations_per_second,
+        rate,
+        max_relative = 1e-12
+    );
+    let (fa, fb) = (last_snapshot(&a), last_snapshot(&b));
+    for name in ["position", "velocity", "density", "pressure"] {
+        let (x, y) = (field(&fa, name), field(&fb, name));
+        let same = x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits());
+        assert!(same, "{name} differs after the resume");
+    }
+    let rows = |d: &Path| std::fs::read_to_string(d.join("probes.csv")).unwrap();
+    assert_eq!(rows(&a), rows(&b), "probes.csv continues seamlessly");
+}
+
 /// A validation runner into `out`, and the demo case's own spacing.
 fn demo_runner(out: &Path) -> (sph_cli::validate::Runner, f64) {
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));

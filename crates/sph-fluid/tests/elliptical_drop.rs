@@ -4,22 +4,30 @@
 
 use sph_fluid::analytic::EllipticalDrop;
 use sph_fluid::kernels::DVec2;
-use sph_fluid::{FluidSettings, PairPrecision};
+use sph_fluid::{FluidSettings, IntegratorKind, PairPrecision};
 
 #[test]
 fn elliptical_drop_semi_axes_match_theory_within_one_percent() {
-    drop_matches_theory(PairPrecision::F64);
+    drop_matches_theory(PairPrecision::F64, IntegratorKind::Rk4);
 }
 
 /// The same drop, with the same tolerance, with the pair loop in `f32`.
 #[test]
 fn elliptical_drop_matches_theory_with_f32_pairs() {
-    drop_matches_theory(PairPrecision::F32);
+    drop_matches_theory(PairPrecision::F32, IntegratorKind::Rk4);
 }
 
-fn drop_matches_theory(pair_precision: PairPrecision) {
+/// The same drop, with the same tolerance, with the symplectic integrator
+/// at the same time-step limits.
+#[test]
+fn elliptical_drop_matches_theory_with_the_symplectic_integrator() {
+    drop_matches_theory(PairPrecision::F64, IntegratorKind::Symplectic);
+}
+
+fn drop_matches_theory(pair_precision: PairPrecision, integrator: IntegratorKind) {
     let settings = FluidSettings {
         pair_precision,
+        integrator,
         dx: 0.04,
         // The drop stretches 2:1, so the particle spacing along y grows to
         // 2 dx. With the paper's h = 1.33 dx that is 1.5 h at t = 0.008 s and the
@@ -39,7 +47,7 @@ fn drop_matches_theory(pair_precision: PairPrecision) {
         .clone();
     let ((err_a, err_b), solver) = drop.run(settings, 0.008).unwrap();
     println!(
-        "{pair_precision:?}: t = {:.5} s, {} steps: semi-axis errors a {:.3}%, b {:.3}%",
+        "{pair_precision:?}, {integrator:?}: t = {:.5} s, {} steps: semi-axis errors a {:.3}%, b {:.3}%",
         solver.clock().time,
         solver.clock().step,
         100.0 * err_a,

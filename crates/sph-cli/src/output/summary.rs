@@ -20,15 +20,16 @@ pub struct Summary {
     pub boundary_particles: usize,
     /// Steps taken.
     pub steps: u64,
-    /// Rate evaluations (four per RK4 step).
+    /// Rate evaluations (four per RK4 step, two per symplectic one).
     pub evaluations: u64,
     /// Simulated time reached, s.
     pub simulated_time: f64,
     /// Wall-clock seconds of the time loop, summed over the invocations of a
     /// resumed run (those whose `summary.json` was there to resume from).
     pub wall_seconds: f64,
-    /// Fluid particle-evaluations per wall second: fluid particles × four
-    /// evaluations × [`Summary::timed_steps`] / [`Summary::wall_seconds`].
+    /// Fluid particle-evaluations per wall second: fluid particles × the
+    /// integrator's evaluations a step (four with RK4, two symplectic) ×
+    /// [`Summary::timed_steps`] / [`Summary::wall_seconds`].
     pub particle_evaluations_per_second: f64,
     /// Neighbour-list builds, summed like [`Summary::wall_seconds`] (a list
     /// with a skin serves the steps until some particle has moved half the
