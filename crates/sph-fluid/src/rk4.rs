@@ -44,15 +44,7 @@ impl Solver {
     /// The step size comes from the limits evaluated on `k1`.
     pub(crate) fn rk4_step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
         let t = self.clock.time;
-        let mut b = std::mem::take(&mut self.buffers);
-        let start = Instant::now();
-        b.save(
-            &self.particles.pos,
-            &self.particles.vel,
-            &self.particles.rho,
-            coupling,
-        );
-        self.phases.stage_update += seconds_since(start);
+        let mut b = self.start_step(coupling);
 
         let mut ts = None;
         for stage in 0..4 {
@@ -89,6 +81,21 @@ impl Solver {
         coupling.write_ode(t + dt, &b.ode);
         self.buffers = b;
         Ok(ts.expect("stage 0 chooses the step"))
+    }
+
+    /// Takes the step's buffers with the start-of-step state saved in them
+    /// (timed as a stage update); the step puts them back.
+    pub(crate) fn start_step(&mut self, coupling: &dyn Coupling) -> StepBuffers {
+        let mut b = std::mem::take(&mut self.buffers);
+        let start = Instant::now();
+        b.save(
+            &self.particles.pos,
+            &self.particles.vel,
+            &self.particles.rho,
+            coupling,
+        );
+        self.phases.stage_update += seconds_since(start);
+        b
     }
 
     pub(crate) fn choose_time_step(&self, coupling: &dyn Coupling) -> TimeStep {

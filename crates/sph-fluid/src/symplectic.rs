@@ -37,15 +37,7 @@ impl Solver {
         coupling: &mut dyn Coupling,
     ) -> Result<TimeStep, FluidError> {
         let t = self.clock.time;
-        let mut b = std::mem::take(&mut self.buffers);
-        let start = Instant::now();
-        b.save(
-            &self.particles.pos,
-            &self.particles.vel,
-            &self.particles.rho,
-            coupling,
-        );
-        self.phases.stage_update += seconds_since(start);
+        let mut b = self.start_step(coupling);
 
         if let Err(e) = self.evaluate(t, 0, coupling, &mut b.ode_rates) {
             self.buffers = b;
