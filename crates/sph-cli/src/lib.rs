@@ -467,6 +467,11 @@ fn check(case: &case::Case) -> Result<()> {
     );
     println!("dt          ≈ {dt:.3e} s (acoustic limit at |u| = √(2gD))");
     println!(
+        "integrator  {:?}, {} evaluations a step",
+        s.integrator,
+        s.integrator.stages()
+    );
+    println!(
         "steps       ≈ {steps:.0} to t = {} s, output every {} s",
         case.time.end, case.time.output_interval
     );
