@@ -27,6 +27,28 @@ fn field(file: &hdf5::File, name: &str) -> Vec<f64> {
         .unwrap()
 }
 
+/// The particle fields of two snapshots are the same bits (`when`: which
+/// comparison, for the message).
+fn assert_same_fields(x: &hdf5::File, y: &hdf5::File, when: &str) {
+    for name in ["position", "velocity", "density", "pressure"] {
+        let (p, q) = (field(x, name), field(y, name));
+        assert_eq!(p.len(), q.len(), "{name} {when}");
+        let same = p.iter().zip(&q).all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same, "{name} differs {when}");
+    }
+}
+
+/// `summary.json`'s throughput is fluid particles × `per_step`
+/// evaluations × steps over the wall time of every invocation.
+fn assert_throughput(s: &sph_cli::output::summary::Summary, per_step: u64) {
+    let rate = (per_step * s.steps) as f64 * s.fluid_particles as f64 / s.wall_seconds;
+    approx::assert_relative_eq!(
+        s.particle_evaluations_per_second,
+        rate,
+        max_relative = 1e-12
+    );
+}
+
 #[test]
 fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
     let tmp = tempfile::tempdir().unwrap();
@@ -75,23 +97,13 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
     assert!(p_all.fluid_rates > p_half.fluid_rates);
     assert!(p_all.neighbour_search > p_half.neighbour_search);
     assert!(p_all.total() <= resumed.wall_seconds);
-    let rate = 4.0 * whole.steps as f64 * whole.fluid_particles as f64 / resumed.wall_seconds;
-    approx::assert_relative_eq!(
-        resumed.particle_evaluations_per_second,
-        rate,
-        max_relative = 1e-12
-    );
+    assert_throughput(&resumed, 4);
 
     let (fa, fb) = (last_snapshot(&a), last_snapshot(&b));
     let step = |f: &hdf5::File| f.attr("step").unwrap().read_scalar::<u64>().unwrap();
     assert_eq!(step(&fa), step(&fb), "same number of steps");
     assert!(step(&fa) > 100, "the run should be long enough to matter");
-    for name in ["position", "velocity", "density", "pressure"] {
-        let (x, y) = (field(&fa, name), field(&fb, name));
-        assert_eq!(x.len(), y.len());
-        let same = x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits());
-        assert!(same, "{name} differs after the resume");
-    }
+    assert_same_fields(&fa, &fb, "after the resume");
     let rows = |d: &Path| std::fs::read_to_string(d.join("probes.csv")).unwrap();
     assert_eq!(rows(&a), rows(&b), "probes.csv continues seamlessly");
     let xdmf = std::fs::read_to_string(b.join("snapshots.xdmf")).unwrap();
@@ -128,14 +140,7 @@ fn resumed_run_equals_uninterrupted_run_bit_for_bit() {
     assert!(!c.join("snapshots/snap_000000.h5").exists());
     let fc = hdf5::File::open(c.join("snapshots/snap_000002.h5")).unwrap();
     assert_eq!(step(&fa), step(&fc), "same number of steps");
-    for name in ["position", "velocity", "density", "pressure"] {
-        let (x, y) = (field(&fa, name), field(&fc, name));
-        let same = x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits());
-        assert!(
-            same,
-            "{name} differs after the resume from the last snapshot alone"
-        );
-    }
+    assert_same_fields(&fa, &fc, "after the resume from the last snapshot alone");
     assert_eq!(rows(&a), rows(&c), "probes.csv continues seamlessly");
     let xdmf = std::fs::read_to_string(c.join("snapshots.xdmf")).unwrap();
     assert_eq!(
@@ -164,18 +169,8 @@ fn a_symplectic_run_resumes_bit_for_bit_and_counts_two_evaluations_a_step() {
     let (whole, resumed) = (summary(&a), summary(&b));
     assert_eq!(resumed.steps, whole.steps);
     assert_eq!(whole.evaluations, 2 * whole.steps);
-    let rate = 2.0 * whole.steps as f64 * whole.fluid_particles as f64 / whole.wall_seconds;
-    approx::assert_relative_eq!(
-        whole.particle_evaluations_per_second,
-        rate,
-        max_relative = 1e-12
-    );
-    let (fa, fb) = (last_snapshot(&a), last_snapshot(&b));
-    for name in ["position", "velocity", "density", "pressure"] {
-        let (x, y) = (field(&fa, name), field(&fb, name));
-        let same = x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits());
-        assert!(same, "{name} differs after the resume");
-    }
+    assert_throughput(&whole, 2);
+    assert_same_fields(&last_snapshot(&a), &last_snapshot(&b), "after the resume");
     let rows = |d: &Path| std::fs::read_to_string(d.join("probes.csv")).unwrap();
     assert_eq!(rows(&a), rows(&b), "probes.csv continues seamlessly");
 }

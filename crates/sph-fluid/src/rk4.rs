@@ -7,7 +7,7 @@ use crate::phase_times::seconds_since;
 use crate::rates::{FluidRates, PairInput, pack_particle};
 use crate::rates_f32::PairInput32;
 use crate::solver::Solver;
-use crate::stage_update::{self, Advance, CHUNK, EachNewState, StartArrays, StateArrays};
+use crate::stage_update::{self, Advance, CHUNK, EachNewState, StartArrays, StateArrays, Sums};
 use crate::timestep::{TimeStep, stable_time_step};
 use glam::DVec2;
 use rayon::prelude::*;
@@ -30,7 +30,7 @@ pub struct StepBuffers {
     sum_pos: Vec<DVec2>,
     sum_vel: Vec<DVec2>,
     sum_rho: Vec<f64>,
-    pub(crate) ode0: Vec<f64>,
+    ode0: Vec<f64>,
     pub(crate) ode: Vec<f64>,
     pub(crate) ode_rates: Vec<f64>,
     sum_ode: Vec<f64>,
@@ -64,10 +64,9 @@ impl Solver {
             if stage < 3 {
                 // Advance to the next stage's state, y0 + a dt k.
                 let a = NODES[stage + 1] * dt;
-                self.accumulate_and_advance(&mut b, w, a, stage == 0);
-                for k in 0..b.ode.len() {
-                    b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
-                }
+                let sums = if stage == 0 { Sums::Set } else { Sums::Add };
+                self.accumulate_and_advance(&mut b, w, a, sums);
+                b.advance_ode(a);
                 coupling.write_ode(t + NODES[stage + 1] * dt, &b.ode);
             } else {
                 self.accumulate_and_finish(&mut b, w, dt / 6.0);
@@ -141,10 +140,10 @@ impl Solver {
         b: &mut StepBuffers,
         w: f64,
         a: f64,
-        first: bool,
+        sums: Sums,
     ) {
         let bbox = *self.neighbours.bbox();
-        let step = Advance { w, a, first };
+        let step = Advance { w, a, sums };
         let p = &mut self.particles;
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
         let reference = self.neighbours.reference();
@@ -190,7 +189,7 @@ impl Solver {
             self.prepared = Some(max2.sqrt());
         }
         std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
-        b.accumulate_ode(w, first);
+        b.accumulate_ode(w, sums);
     }
 
     /// The last stage: adds `w k` to the running sums and finishes the
@@ -206,7 +205,7 @@ impl Solver {
             .for_each(|(s, k)| stage_update::finish(&bbox, w, c, s, k));
         std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         self.prepared = None;
-        b.accumulate_ode(w, false);
+        b.accumulate_ode(w, Sums::Add);
     }
 }
 
@@ -310,10 +309,22 @@ impl<T, P: Fn(DVec2, DVec2, f64, f64) -> (f64, T)> EachNewState for Prepare<'_, 
 
 impl StepBuffers {
     /// Adds `w` times the coupling's ODE rates to their running sum.
-    fn accumulate_ode(&mut self, w: f64, first: bool) {
+    fn accumulate_ode(&mut self, w: f64, sums: Sums) {
         for k in 0..self.ode_rates.len() {
             let term = w * self.ode_rates[k];
-            self.sum_ode[k] = if first { term } else { self.sum_ode[k] + term };
+            match sums {
+                Sums::Set => self.sum_ode[k] = term,
+                Sums::Add => self.sum_ode[k] += term,
+                Sums::Skip => {}
+            }
+        }
+    }
+
+    /// The coupling's ODE state at the next stage, `y ← y0 + a f`, with `f`
+    /// its rates at the last evaluation.
+    pub(crate) fn advance_ode(&mut self, a: f64) {
+        for k in 0..self.ode.len() {
+            self.ode[k] = self.ode0[k] + a * self.ode_rates[k];
         }
     }
 
@@ -395,7 +406,7 @@ mod tests {
         let mut ode_rates = Vec::new();
         solver.evaluate(0.0, 0, &mut (), &mut ode_rates).unwrap();
         let totals = solver.rates.dvel.clone();
-        solver.accumulate_and_advance(&mut b, 1.0, 1e-3, true);
+        solver.accumulate_and_advance(&mut b, 1.0, 1e-3, Sums::Set);
         // The stage's accelerations are the next evaluation's previous ones.
         assert_eq!(solver.previous_accel, totals);
         let prepared = solver

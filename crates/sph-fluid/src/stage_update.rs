@@ -5,7 +5,7 @@
 //! it is bound by memory and by the work around it: it is written here as
 //! plain loops over each chunk's slices, compiled also for AVX2 and AVX-512
 //! and chosen at run time (as the pair loop is), with the box's periodicity
-//! and the first stage as constants. A closure called per particle from
+//! and what becomes of the running sums as constants. A closure called per particle from
 //! rayon's zipped iterators was a call with its register saves per particle
 //! (docs/performance.md, step 16). The arithmetic is the same, operation by
 //! operation, as the per-particle formulas in the docs below: the results
@@ -48,8 +48,20 @@ pub(crate) struct Advance {
     pub w: f64,
     /// `y ← y0 + a k`: the next stage's node times `dt`.
     pub a: f64,
-    /// The first stage sets the running sums instead of adding to them.
-    pub first: bool,
+    /// What becomes of the running sums of the stage derivatives.
+    pub sums: Sums,
+}
+
+/// The running sums `Σ` of the weighted stage derivatives in an update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Sums {
+    /// `Σ ← w k`: RK4's first stage.
+    Set,
+    /// `Σ ← Σ + w k`: RK4's second and third.
+    Add,
+    /// Not kept: the symplectic predictor, whose corrector does not read
+    /// them, writes three arrays fewer.
+    Skip,
 }
 
 /// The same arrays cut into [`CHUNK`]s, paired chunk by chunk.
@@ -109,8 +121,8 @@ impl EachNewState for Nothing {
 }
 
 /// After stages 1–3, for one chunk: `Σ ← Σ + w k` (`Σ ← w k` at the
-/// first) and `y ← y0 + a k`, where `k` is (velocity, acceleration,
-/// density rate).
+/// first, nothing with [`Sums::Skip`]) and `y ← y0 + a k`, where `k` is
+/// (velocity, acceleration, density rate).
 pub(crate) fn advance(bbox: &GridBox, step: Advance, s: StateArrays<'_>, k: StartArrays<'_>) {
     advance_then(bbox, step, s, k, &mut Nothing);
 }
@@ -124,16 +136,18 @@ pub(crate) fn advance_then<F: EachNewState>(
     k: StartArrays<'_>,
     then: &mut F,
 ) {
-    match (bbox.is_periodic(), step.first) {
-        (false, false) => advance_chunk::<false, false, F>(bbox, step, s, k, then),
-        (false, true) => advance_chunk::<false, true, F>(bbox, step, s, k, then),
-        (true, false) => advance_chunk::<true, false, F>(bbox, step, s, k, then),
-        (true, true) => advance_chunk::<true, true, F>(bbox, step, s, k, then),
+    match (bbox.is_periodic(), step.sums) {
+        (false, Sums::Add) => advance_chunk::<false, true, false, F>(bbox, step, s, k, then),
+        (false, Sums::Set) => advance_chunk::<false, true, true, F>(bbox, step, s, k, then),
+        (false, Sums::Skip) => advance_chunk::<false, false, false, F>(bbox, step, s, k, then),
+        (true, Sums::Add) => advance_chunk::<true, true, false, F>(bbox, step, s, k, then),
+        (true, Sums::Set) => advance_chunk::<true, true, true, F>(bbox, step, s, k, then),
+        (true, Sums::Skip) => advance_chunk::<true, false, false, F>(bbox, step, s, k, then),
     }
 }
 
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn advance_chunk<const PERIODIC: bool, const FIRST: bool, F: EachNewState>(
+fn advance_chunk<const PERIODIC: bool, const SUMS: bool, const FIRST: bool, F: EachNewState>(
     bbox: &GridBox,
     step: Advance,
     s: StateArrays<'_>,
@@ -149,11 +163,11 @@ fn advance_chunk<const PERIODIC: bool, const FIRST: bool, F: EachNewState>(
     let Advance { w, a, .. } = step;
     for i in 0..n {
         let k_pos = vel[i];
-        if FIRST {
+        if SUMS && FIRST {
             sum_pos[i] = w * k_pos;
             sum_vel[i] = w * dvel[i];
             sum_rho[i] = w * drho[i];
-        } else {
+        } else if SUMS {
             sum_pos[i] += w * k_pos;
             sum_vel[i] += w * dvel[i];
             sum_rho[i] += w * drho[i];

@@ -23,7 +23,7 @@ use crate::hooks::Coupling;
 use crate::phase_times::seconds_since;
 use crate::rk4::{StepBuffers, stage_arrays};
 use crate::solver::Solver;
-use crate::stage_update;
+use crate::stage_update::{self, Sums};
 use crate::timestep::TimeStep;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -46,10 +46,10 @@ impl Solver {
         let ts = self.choose_time_step(coupling);
         let (dt, half) = (ts.dt, 0.5 * ts.dt);
         let start = Instant::now();
-        // The predictor is RK4's first stage update with the node dt/2
-        // (its running sums, set with weight 0, are not used).
-        self.accumulate_and_advance(&mut b, 0.0, half, true);
-        advance_ode(&mut b, half);
+        // The predictor is RK4's stage update with the node dt/2, keeping
+        // no running sums.
+        self.accumulate_and_advance(&mut b, 0.0, half, Sums::Skip);
+        b.advance_ode(half);
         coupling.write_ode(t + half, &b.ode);
         self.phases.stage_update += seconds_since(start);
 
@@ -59,7 +59,7 @@ impl Solver {
         }
         let start = Instant::now();
         self.finish_symplectic(&mut b, dt);
-        advance_ode(&mut b, dt);
+        b.advance_ode(dt);
         coupling.write_ode(t + dt, &b.ode);
         self.phases.stage_update += seconds_since(start);
         self.buffers = b;
@@ -76,12 +76,5 @@ impl Solver {
             .for_each(|(s, k)| stage_update::finish_symplectic(&bbox, dt, s, k));
         std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         self.prepared = None;
-    }
-}
-
-/// `y ← y0 + a f`, `f` the coupling's ODE rates of the last evaluation.
-fn advance_ode(b: &mut StepBuffers, a: f64) {
-    for k in 0..b.ode.len() {
-        b.ode[k] = b.ode0[k] + a * b.ode_rates[k];
     }
 }
