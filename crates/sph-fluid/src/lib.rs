@@ -30,6 +30,8 @@ mod particles;
 mod phase_times;
 mod rates;
 #[cfg(target_arch = "x86_64")]
+mod rates_avx2;
+#[cfg(target_arch = "x86_64")]
 mod rates_avx512;
 mod rates_f32;
 mod rk4;

@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::rates::PairInput;
+use crate::viscosity::ViscousTerm;
 #[cfg(target_arch = "x86_64")]
 use sph_kernels::F64x8;
 use sph_kernels::{GridBox, Kernel, Lane};
@@ -261,8 +262,40 @@ impl<T: Lane> PairGeometry<T> {
     pub fn new(rx: T, ry: T, kernel: impl Fn(T) -> (T, T), denominator: impl Fn(T) -> T) -> Self {
         let r2 = rx * rx + ry * ry;
         let r = r2.sqrt();
-        let (w, dw) = kernel(r);
-        let d = denominator(r2);
+        Self::from_parts(rx, ry, r2, r, kernel(r), denominator(r2))
+    }
+
+    /// [`PairGeometry::new`] with `kernel`'s `(W, dW/dr)` and `visc`'s
+    /// denominator for the densities `rho_i` and `rho_j`, called directly:
+    /// no closures, which, where the caller is inlined more than once in a
+    /// function compiled for a wider instruction set, can stay functions of
+    /// their own compiled without it (docs/performance.md, step 20).
+    #[inline(always)]
+    pub fn of_pair<K: Kernel, V: ViscousTerm>(
+        rx: T,
+        ry: T,
+        kernel: &K,
+        visc: &V,
+        rho_i: T,
+        rho_j: T,
+    ) -> Self {
+        let r2 = rx * rx + ry * ry;
+        let r = r2.sqrt();
+        let kernel_terms = kernel.value_and_derivative_lanes(r);
+        Self::from_parts(
+            rx,
+            ry,
+            r2,
+            r,
+            kernel_terms,
+            visc.denominator_lanes(rho_i, rho_j, r2),
+        )
+    }
+
+    /// The rest of [`PairGeometry::new`] from `r² `, `r`, `(W, dW/dr)` and
+    /// the denominator `d`.
+    #[inline(always)]
+    fn from_parts(rx: T, ry: T, r2: T, r: T, (w, dw): (T, T), d: T) -> Self {
         let inv_rd = r.splat(1.0) / (r.max(r.splat(R_FLOOR)) * d);
         // ∇W = r_ij (dW/dr)/r, zero for a self-pair.
         let f = r.positive_or_zero(dw * (inv_rd * d));

@@ -10,6 +10,8 @@ use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_diffe
 use crate::momentum::pressure_pair;
 use crate::neighbour_lanes::{LANES, LaneGeometry, NeighbourLanes};
 #[cfg(target_arch = "x86_64")]
+use crate::rates_avx2::rates_of_block_avx2;
+#[cfg(target_arch = "x86_64")]
 use crate::rates_avx512::rates_of_block_avx512;
 use crate::rates_f32::{PairInput32, evaluate_fluid_rates_f32};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
@@ -326,6 +328,13 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>
         // SAFETY: this arm runs only in the clone compiled for, and chosen
         // on, CPUs with AVX-512F.
         unsafe { rates_of_block_avx512::<K, V, N>(&kernel, &visc, c, inputs, first, dvel, drho) };
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if target_cfg_f!(target_feature = "avx2") && !PERIODIC && c.delta_h_c0 == 0.0 {
+        // SAFETY: this arm runs only in the clones compiled for, and chosen
+        // on, CPUs with AVX2 (the AVX-512 clone has taken the arm above).
+        unsafe { rates_of_block_avx2::<K, V, N>(&kernel, &visc, c, inputs, first, dvel, drho) };
         return;
     }
     let PairInputs { packed, list, bbox } = inputs;

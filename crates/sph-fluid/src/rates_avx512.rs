@@ -119,7 +119,7 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::rates::{PairInput, pack_particle};
     use crate::viscosity::{ArtificialViscosity, LoShao};
@@ -208,13 +208,35 @@ mod tests {
             .unzip()
     }
 
+    /// A lane block of the pair loop, for [`block_gives_the_scalar_lanes_bits`].
+    pub(crate) trait BlockUnderTest {
+        /// The CPU feature it needs, for the message when it is missing.
+        const FEATURE: &'static str;
+
+        /// Whether this CPU can run it.
+        fn available() -> bool;
+
+        /// The block's rates of every particle of `inputs`.
+        ///
+        /// # Safety
+        ///
+        /// [`BlockUnderTest::available`] must be true.
+        unsafe fn run<K: Kernel, V: ViscousTerm, const N: u32>(
+            kernel: &K,
+            visc: &V,
+            c: &PairConstants,
+            inputs: PairInputs<'_>,
+            dvel: &mut [DVec2],
+            drho: &mut [f64],
+        );
+    }
+
     /// Both kernels, both viscosities, with and without the artificial
-    /// pressure: the AVX-512 block gives the scalar lanes' rates bit for
-    /// bit (skipped on a CPU without AVX-512F).
-    #[test]
-    fn avx512_block_gives_the_scalar_lanes_bits() {
-        if !std::arch::is_x86_feature_detected!("avx512f") {
-            eprintln!("no AVX-512F on this CPU; nothing to compare");
+    /// pressure: block `B` gives the scalar lanes' rates bit for bit
+    /// (skipped on a CPU without its feature).
+    pub(crate) fn block_gives_the_scalar_lanes_bits<B: BlockUnderTest>() {
+        if !B::available() {
+            eprintln!("no {} on this CPU; nothing to compare", B::FEATURE);
             return;
         }
         let settings = FluidSettings::default();
@@ -266,31 +288,50 @@ mod tests {
             let lo_shao = LoShao::new(1e-6, 0.1, h);
             let artificial_visc = ArtificialViscosity::new(0.05, settings.c0, h);
             let (cubic, wendland) = (CubicSpline::new(h), WendlandC2::new(h));
-            // SAFETY (every call below): the CPU was checked for AVX-512F.
+            // SAFETY (every call below): `available` was checked above.
             compare(
                 "cubic, Lo-Shao",
-                block(&|v, r| unsafe {
-                    rates_of_block_avx512::<_, _, 4>(&cubic, &lo_shao, &c, inputs, 0, v, r)
-                }),
+                block(&|v, r| unsafe { B::run::<_, _, 4>(&cubic, &lo_shao, &c, inputs, v, r) }),
                 scalar_lanes(&cubic, &lo_shao, &c, &packed, &cache),
             );
             compare(
                 "Wendland, artificial viscosity, exponent at run time",
                 block(&|v, r| unsafe {
-                    rates_of_block_avx512::<_, _, 0>(
-                        &wendland,
-                        &artificial_visc,
-                        &c,
-                        inputs,
-                        0,
-                        v,
-                        r,
-                    )
+                    B::run::<_, _, 0>(&wendland, &artificial_visc, &c, inputs, v, r)
                 }),
                 scalar_lanes(&wendland, &artificial_visc, &c, &packed, &cache),
             );
         }
         // The scene exercises short chunks and separating pairs.
         assert!((0..n).any(|i| cache.list().neighbours(i).len() % LANES != 0));
+    }
+
+    struct Avx512;
+
+    impl BlockUnderTest for Avx512 {
+        const FEATURE: &'static str = "AVX-512F";
+
+        fn available() -> bool {
+            std::arch::is_x86_feature_detected!("avx512f")
+        }
+
+        unsafe fn run<K: Kernel, V: ViscousTerm, const N: u32>(
+            kernel: &K,
+            visc: &V,
+            c: &PairConstants,
+            inputs: PairInputs<'_>,
+            dvel: &mut [DVec2],
+            drho: &mut [f64],
+        ) {
+            // SAFETY: the caller checked `available`.
+            unsafe { rates_of_block_avx512::<K, V, N>(kernel, visc, c, inputs, 0, dvel, drho) }
+        }
+    }
+
+    /// The AVX-512 block against the scalar lanes (skipped on a CPU
+    /// without AVX-512F).
+    #[test]
+    fn avx512_block_gives_the_scalar_lanes_bits() {
+        block_gives_the_scalar_lanes_bits::<Avx512>();
     }
 }

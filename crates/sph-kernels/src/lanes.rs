@@ -1,5 +1,5 @@
-//! Arithmetic written once for one `f64` and for eight in an AVX-512
-//! register.
+//! Arithmetic written once for one `f64`, for four in an AVX2 register and
+//! for eight in an AVX-512 one.
 //!
 //! A formula generic over [`Lane`] compiles to the same operations, in the
 //! same order, for `f64` and for [`F64x8`]: so the vector form gives each
@@ -65,6 +65,10 @@ impl Lane for f64 {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub use avx2::F64x4;
 #[cfg(target_arch = "x86_64")]
 pub use avx512::F64x8;
 

@@ -33,6 +33,8 @@ pub use error::NeighbourError;
 pub use grid_box::{GridBox, shift_once};
 pub use kernel::{Kernel, KernelKind};
 #[cfg(target_arch = "x86_64")]
+pub use lanes::F64x4;
+#[cfg(target_arch = "x86_64")]
 pub use lanes::F64x8;
 pub use lanes::Lane;
 pub use neighbour_list::{NeighbourList, SkinTracker};

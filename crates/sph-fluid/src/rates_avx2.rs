@@ -1,0 +1,235 @@
+//! The `f64` pair loop of Eq. 3 and Eq. 4 in AVX2 registers, for a box
+//! without periodicity and without the δ-SPH term (the paper's cases), any
+//! kernel and viscosity.
+//!
+//! It is `rates_avx512.rs` with each chunk of eight neighbours taken as two
+//! halves of four, one [`F64x4`] a field: a field of eight `f64` fills two
+//! AVX2 registers, and the array loop of `rates.rs` that the AVX2 build ran
+//! before kept its lane arrays on the stack (docs/performance.md, steps 11
+//! and 20). Each half keeps its own partial sums, so lane `l` of the chunk
+//! sums exactly what lane `l` of the array loop sums, and the eight are
+//! added in the same order: the same bits (a test compares them).
+
+use crate::artificial_pressure::artificial_pressure_factor_lanes;
+use crate::continuity::continuity_pair_lanes;
+use crate::momentum::pressure_pair_lanes;
+use crate::neighbour_lanes::PairGeometry;
+use crate::neighbour_lanes::{LANES, lane_inputs};
+use crate::rates::{PairConstants, PairInput, PairInputs};
+use crate::viscosity::{ViscousLanes, ViscousTerm};
+use glam::DVec2;
+use sph_kernels::{F64x4, Kernel, Lane};
+
+/// Eq. 3 and Eq. 4 for the particles `first..first + dvel.len()`, as
+/// `rates_of_block` in `rates.rs` computes them for a box without
+/// periodicity and without δ-SPH. `N` is the artificial-pressure exponent
+/// when known at compile time, 0 for `c.n`.
+///
+/// # Safety
+///
+/// The CPU must have AVX2. Not a `#[target_feature]` function, so that it
+/// inlines into the pair loop's AVX2 clone.
+#[inline(always)]
+pub(crate) unsafe fn rates_of_block_avx2<K: Kernel, V: ViscousTerm, const N: u32>(
+    kernel: &K,
+    visc: &V,
+    c: &PairConstants,
+    inputs: PairInputs<'_>,
+    first: usize,
+    dvel: &mut [DVec2],
+    drho: &mut [f64],
+) {
+    // SAFETY (both): the caller guarantees AVX2.
+    if c.artificial {
+        unsafe { particles::<K, V, N, true>(kernel, visc, c, inputs, first, dvel, drho) }
+    } else {
+        unsafe { particles::<K, V, N, false>(kernel, visc, c, inputs, first, dvel, drho) }
+    }
+}
+
+/// Particle `i`'s fields, each in every lane.
+#[derive(Clone, Copy)]
+struct Own {
+    x: F64x4,
+    y: F64x4,
+    vx: F64x4,
+    vy: F64x4,
+    rho: F64x4,
+    p_rho2: F64x4,
+    r_art: F64x4,
+}
+
+/// [`rates_of_block_avx2`] with `ARTIFICIAL` whether the artificial
+/// pressure is on (a constant, as in `rates_avx512.rs`).
+///
+/// # Safety
+///
+/// As for [`rates_of_block_avx2`].
+#[inline(always)]
+unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: bool>(
+    kernel: &K,
+    visc: &V,
+    c: &PairConstants,
+    inputs: PairInputs<'_>,
+    first: usize,
+    dvel: &mut [DVec2],
+    drho: &mut [f64],
+) {
+    let PairInputs { packed, list, .. } = inputs;
+    // SAFETY (all): the caller guarantees AVX2. No closure for the
+    // broadcasts: see `half`.
+    let zero = unsafe { F64x4::broadcast(0.0) };
+    let n = if N > 0 { N } else { c.n.unsigned_abs() };
+    let inv_w_dx = unsafe { F64x4::broadcast(c.inv_w_dx) };
+    for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
+        let i = first + k;
+        let a = &packed[i];
+        let own = unsafe {
+            Own {
+                x: F64x4::broadcast(a.pos.x),
+                y: F64x4::broadcast(a.pos.y),
+                vx: F64x4::broadcast(a.vel.x),
+                vy: F64x4::broadcast(a.vel.y),
+                rho: F64x4::broadcast(a.rho),
+                p_rho2: F64x4::broadcast(a.p_rho2),
+                r_art: F64x4::broadcast(a.r_art),
+            }
+        };
+        // Lanes 0–3 and 4–7 of the chunk.
+        let (mut lo, mut hi) = ([zero; 3], [zero; 3]);
+        for chunk in list.neighbours(i).chunks(LANES) {
+            let rows = lane_inputs(packed, chunk, i as u32);
+            // SAFETY (both): the caller guarantees AVX2.
+            let t = unsafe {
+                half::<K, V, ARTIFICIAL>(
+                    kernel,
+                    visc,
+                    &own,
+                    [rows[0], rows[1], rows[2], rows[3]],
+                    inv_w_dx,
+                    n,
+                )
+            };
+            lo = [lo[0] + t[0], lo[1] + t[1], lo[2] + t[2]];
+            let t = unsafe {
+                half::<K, V, ARTIFICIAL>(
+                    kernel,
+                    visc,
+                    &own,
+                    [rows[4], rows[5], rows[6], rows[7]],
+                    inv_w_dx,
+                    n,
+                )
+            };
+            hi = [hi[0] + t[0], hi[1] + t[1], hi[2] + t[2]];
+        }
+        // The eight lanes' sums, added in lane order as the array loop does.
+        let mut sums = [0.0; 3];
+        for q in 0..3 {
+            let (l, h) = (lo[q].to_array(), hi[q].to_array());
+            sums[q] = [l[0], l[1], l[2], l[3], h[0], h[1], h[2], h[3]]
+                .iter()
+                .sum::<f64>();
+        }
+        *dvel = DVec2::new(sums[0], sums[1]) + c.gravity;
+        *drho = sums[2];
+    }
+}
+
+/// The pair terms of particle `own` with four neighbours `rows`: the
+/// acceleration's x and y (Eq. 4 with the viscous term) and the density
+/// rate (Eq. 3), a lane each.
+///
+/// # Safety
+///
+/// The CPU must have AVX2.
+#[inline(always)]
+unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
+    kernel: &K,
+    visc: &V,
+    own: &Own,
+    rows: [&PairInput; 4],
+    inv_w_dx: F64x4,
+    n: u32,
+) -> [F64x4; 3] {
+    // `PairInput` is `repr(C)` with eight `f64` in field order: position x
+    // and y, velocity x and y, density, mass, `(p + p_b)/ρ²`, `R`.
+    // No closures here: called more than once, a closure stays a function
+    // of its own, compiled without AVX2, and every intrinsic in it a call
+    // (docs/performance.md, step 20).
+    let (r0, r1, r2, r3) = (
+        rows[0] as *const PairInput as *const f64,
+        rows[1] as *const PairInput as *const f64,
+        rows[2] as *const PairInput as *const f64,
+        rows[3] as *const PairInput as *const f64,
+    );
+    // SAFETY (all four): the pointers are two `f64` inside a `PairInput`
+    // (fields k and k + 1, k even and at most 6); the caller guarantees AVX2.
+    let (bx, by) = unsafe { F64x4::transpose_pairs([r0, r1, r2, r3]) };
+    let (bvx, bvy) =
+        unsafe { F64x4::transpose_pairs([r0.add(2), r1.add(2), r2.add(2), r3.add(2)]) };
+    let (b_rho, b_mass) =
+        unsafe { F64x4::transpose_pairs([r0.add(4), r1.add(4), r2.add(4), r3.add(4)]) };
+    let (b_p_rho2, b_r_art) =
+        unsafe { F64x4::transpose_pairs([r0.add(6), r1.add(6), r2.add(6), r3.add(6)]) };
+    let zero = inv_w_dx.splat(0.0);
+    let (rx, ry) = (own.x - bx, own.y - by);
+    let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b_rho);
+    let artificial = if ARTIFICIAL {
+        (own.r_art + b_r_art) * artificial_pressure_factor_lanes(g.w, inv_w_dx, n)
+    } else {
+        zero
+    };
+    let (ux, uy) = (own.vx - bvx, own.vy - bvy);
+    let (px, py) = pressure_pair_lanes(b_mass, own.p_rho2, b_p_rho2, artificial, g.gx, g.gy);
+    let pair = ViscousLanes {
+        m_j: b_mass,
+        rho_i: own.rho,
+        rho_j: b_rho,
+        r_ij: (rx, ry),
+        u_ij: (ux, uy),
+        grad_w: (g.gx, g.gy),
+    };
+    let (visc_x, visc_y) = visc.pair_with_inverse_lanes(&pair, g.inv_d);
+    [
+        px + visc_x,
+        py + visc_y,
+        continuity_pair_lanes(b_mass, ux, uy, g.gx, g.gy),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rates_avx512::tests::{BlockUnderTest, block_gives_the_scalar_lanes_bits};
+
+    struct Avx2;
+
+    impl BlockUnderTest for Avx2 {
+        const FEATURE: &'static str = "avx2";
+
+        fn available() -> bool {
+            std::arch::is_x86_feature_detected!("avx2")
+        }
+
+        unsafe fn run<K: Kernel, V: ViscousTerm, const N: u32>(
+            kernel: &K,
+            visc: &V,
+            c: &PairConstants,
+            inputs: PairInputs<'_>,
+            dvel: &mut [DVec2],
+            drho: &mut [f64],
+        ) {
+            // SAFETY: the caller checked `available`.
+            unsafe { rates_of_block_avx2::<K, V, N>(kernel, visc, c, inputs, 0, dvel, drho) }
+        }
+    }
+
+    /// Both kernels, both viscosities, with and without the artificial
+    /// pressure: the AVX2 block gives the scalar lanes' rates bit for bit
+    /// (skipped on a CPU without AVX2).
+    #[test]
+    fn avx2_block_gives_the_scalar_lanes_bits() {
+        block_gives_the_scalar_lanes_bits::<Avx2>();
+    }
+}
