@@ -98,30 +98,16 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
         // Lanes 0–3 and 4–7 of the chunk.
         let (mut lo, mut hi) = ([zero; 3], [zero; 3]);
         for chunk in list.neighbours(i).chunks(LANES) {
-            let rows = lane_inputs(packed, chunk, i as u32);
+            let [r0, r1, r2, r3, r4, r5, r6, r7] = lane_inputs(packed, chunk, i as u32);
             // SAFETY (both): the caller guarantees AVX2.
             let t = unsafe {
-                half::<K, V, ARTIFICIAL>(
-                    kernel,
-                    visc,
-                    &own,
-                    [rows[0], rows[1], rows[2], rows[3]],
-                    inv_w_dx,
-                    n,
-                )
+                half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r0, r1, r2, r3], inv_w_dx, n)
             };
-            lo = [lo[0] + t[0], lo[1] + t[1], lo[2] + t[2]];
+            add(&mut lo, t);
             let t = unsafe {
-                half::<K, V, ARTIFICIAL>(
-                    kernel,
-                    visc,
-                    &own,
-                    [rows[4], rows[5], rows[6], rows[7]],
-                    inv_w_dx,
-                    n,
-                )
+                half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r4, r5, r6, r7], inv_w_dx, n)
             };
-            hi = [hi[0] + t[0], hi[1] + t[1], hi[2] + t[2]];
+            add(&mut hi, t);
         }
         // The eight lanes' sums, added in lane order as the array loop does.
         let mut sums = [0.0; 3];
@@ -134,6 +120,12 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
         *dvel = DVec2::new(sums[0], sums[1]) + c.gravity;
         *drho = sums[2];
     }
+}
+
+/// `acc += t`, field by field.
+#[inline(always)]
+fn add(acc: &mut [F64x4; 3], t: [F64x4; 3]) {
+    *acc = [acc[0] + t[0], acc[1] + t[1], acc[2] + t[2]];
 }
 
 /// The pair terms of particle `own` with four neighbours `rows`: the
