@@ -307,8 +307,10 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
 /// Each lane keeps its own partial sums, added up at the end.
 ///
 /// Compiled also for AVX-512 and AVX2 and chosen at run time by the CPU's
-/// features. No fused multiply-adds are formed (Rust does not contract
-/// `a * b + c`), so every version gives the same bits.
+/// features. In those two clones a box without periodicity or δ-SPH takes
+/// the register blocks of `rates_avx512.rs` and `rates_avx2.rs`; this
+/// array loop serves the rest. No fused multiply-adds are formed (Rust does
+/// not contract `a * b + c`), so every version gives the same bits.
 ///
 /// The lane arithmetic is written out here on purpose: moved into a helper
 /// (returning lane arrays, taking a closure, or taking the accumulators) it
