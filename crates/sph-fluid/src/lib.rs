@@ -26,6 +26,7 @@ mod lanes_f32;
 pub mod momentum;
 mod neighbour_lanes;
 mod neighbours;
+mod pair_terms;
 mod particles;
 mod phase_times;
 mod rates;

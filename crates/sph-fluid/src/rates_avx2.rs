@@ -8,17 +8,15 @@
 //! before kept its lane arrays on the stack (docs/performance.md, steps 11
 //! and 20). Each half keeps its own partial sums, so lane `l` of the chunk
 //! sums exactly what lane `l` of the array loop sums, and the eight are
-//! added in the same order: the same bits (a test compares them).
+//! added in the same order: the same bits (a test compares them). The
+//! terms are `pair_terms.rs`'s, as in the AVX-512 block.
 
-use crate::artificial_pressure::artificial_pressure_factor_lanes;
-use crate::continuity::continuity_pair_lanes;
-use crate::momentum::pressure_pair_lanes;
-use crate::neighbour_lanes::PairGeometry;
-use crate::neighbour_lanes::{LANES, lane_inputs};
+use crate::neighbour_lanes::{LANES, PairGeometry, lane_inputs};
+use crate::pair_terms::{LaneParticle, pair_terms};
 use crate::rates::{PairConstants, PairInput, PairInputs};
-use crate::viscosity::{ViscousLanes, ViscousTerm};
+use crate::viscosity::ViscousTerm;
 use glam::DVec2;
-use sph_kernels::{F64x4, Kernel, Lane};
+use sph_kernels::{F64x4, Kernel};
 
 /// Eq. 3 and Eq. 4 for the particles `first..first + dvel.len()`, as
 /// `rates_of_block` in `rates.rs` computes them for a box without
@@ -47,18 +45,6 @@ pub(crate) unsafe fn rates_of_block_avx2<K: Kernel, V: ViscousTerm, const N: u32
     }
 }
 
-/// Particle `i`'s fields, each in every lane.
-#[derive(Clone, Copy)]
-struct Own {
-    x: F64x4,
-    y: F64x4,
-    vx: F64x4,
-    vy: F64x4,
-    rho: F64x4,
-    p_rho2: F64x4,
-    r_art: F64x4,
-}
-
 /// [`rates_of_block_avx2`] with `ARTIFICIAL` whether the artificial
 /// pressure is on (a constant, as in `rates_avx512.rs`).
 ///
@@ -76,25 +62,13 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
     drho: &mut [f64],
 ) {
     let PairInputs { packed, list, .. } = inputs;
-    // SAFETY (all): the caller guarantees AVX2. No closure for the
-    // broadcasts: see `half`.
+    // SAFETY (both): the caller guarantees AVX2.
     let zero = unsafe { F64x4::broadcast(0.0) };
     let n = if N > 0 { N } else { c.n.unsigned_abs() };
     let inv_w_dx = unsafe { F64x4::broadcast(c.inv_w_dx) };
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
-        let a = &packed[i];
-        let own = unsafe {
-            Own {
-                x: F64x4::broadcast(a.pos.x),
-                y: F64x4::broadcast(a.pos.y),
-                vx: F64x4::broadcast(a.vel.x),
-                vy: F64x4::broadcast(a.vel.y),
-                rho: F64x4::broadcast(a.rho),
-                p_rho2: F64x4::broadcast(a.p_rho2),
-                r_art: F64x4::broadcast(a.r_art),
-            }
-        };
+        let own = LaneParticle::splat(zero, &packed[i]);
         // Lanes 0–3 and 4–7 of the chunk.
         let (mut lo, mut hi) = ([zero; 3], [zero; 3]);
         for chunk in list.neighbours(i).chunks(LANES) {
@@ -128,9 +102,8 @@ fn add(acc: &mut [F64x4; 3], t: [F64x4; 3]) {
     *acc = [acc[0] + t[0], acc[1] + t[1], acc[2] + t[2]];
 }
 
-/// The pair terms of particle `own` with four neighbours `rows`: the
-/// acceleration's x and y (Eq. 4 with the viscous term) and the density
-/// rate (Eq. 3), a lane each.
+/// [`pair_terms`] of particle `own` with four neighbours `rows`, a lane
+/// each.
 ///
 /// # Safety
 ///
@@ -139,7 +112,7 @@ fn add(acc: &mut [F64x4; 3], t: [F64x4; 3]) {
 unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
     kernel: &K,
     visc: &V,
-    own: &Own,
+    own: &LaneParticle<F64x4>,
     rows: [&PairInput; 4],
     inv_w_dx: F64x4,
     n: u32,
@@ -164,30 +137,19 @@ unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
         unsafe { F64x4::transpose_pairs([r0.add(4), r1.add(4), r2.add(4), r3.add(4)]) };
     let (b_p_rho2, b_r_art) =
         unsafe { F64x4::transpose_pairs([r0.add(6), r1.add(6), r2.add(6), r3.add(6)]) };
-    let zero = inv_w_dx.splat(0.0);
-    let (rx, ry) = (own.x - bx, own.y - by);
-    let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b_rho);
-    let artificial = if ARTIFICIAL {
-        (own.r_art + b_r_art) * artificial_pressure_factor_lanes(g.w, inv_w_dx, n)
-    } else {
-        zero
+    let b = LaneParticle {
+        x: bx,
+        y: by,
+        vx: bvx,
+        vy: bvy,
+        rho: b_rho,
+        mass: b_mass,
+        p_rho2: b_p_rho2,
+        r_art: b_r_art,
     };
-    let (ux, uy) = (own.vx - bvx, own.vy - bvy);
-    let (px, py) = pressure_pair_lanes(b_mass, own.p_rho2, b_p_rho2, artificial, g.gx, g.gy);
-    let pair = ViscousLanes {
-        m_j: b_mass,
-        rho_i: own.rho,
-        rho_j: b_rho,
-        r_ij: (rx, ry),
-        u_ij: (ux, uy),
-        grad_w: (g.gx, g.gy),
-    };
-    let (visc_x, visc_y) = visc.pair_with_inverse_lanes(&pair, g.inv_d);
-    [
-        px + visc_x,
-        py + visc_y,
-        continuity_pair_lanes(b_mass, ux, uy, g.gx, g.gy),
-    ]
+    let (rx, ry) = (own.x - b.x, own.y - b.y);
+    let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b.rho);
+    pair_terms(visc, own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n)
 }
 
 #[cfg(test)]

@@ -4,18 +4,16 @@
 //!
 //! It is the lane loop of `rates.rs` with each field held in one [`F64x8`]
 //! instead of an array of eight `f64`. The terms are the same functions,
-//! generic over [`sph_kernels::Lane`], so every lane gets the bits of the
-//! array loop (a test compares them). Written with arrays, LLVM computed
+//! generic over [`sph_kernels::Lane`] (`pair_terms.rs`), so every lane gets
+//! the bits of the array loop (a test compares them). Written with arrays, LLVM computed
 //! the separations two lanes at a time from the rows before the transpose
 //! and moved values through the stack between the loop's blocks
 //! (docs/performance.md, step 17).
 
-use crate::artificial_pressure::artificial_pressure_factor_lanes;
-use crate::continuity::continuity_pair_lanes;
-use crate::momentum::pressure_pair_lanes;
 use crate::neighbour_lanes::{LANES, NeighbourLanes, PairGeometry};
+use crate::pair_terms::{LaneParticle, pair_terms};
 use crate::rates::{PairConstants, PairInputs};
-use crate::viscosity::{ViscousLanes, ViscousTerm};
+use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use sph_kernels::{F64x8, Kernel, Lane};
 
@@ -67,50 +65,37 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
     let PairInputs { packed, list, .. } = inputs;
     // SAFETY: the caller guarantees AVX-512F.
     let zero = unsafe { F64x8::broadcast(0.0) };
-    let splat = |x| zero.splat(x);
     let n = if N > 0 { N } else { c.n.unsigned_abs() };
-    let inv_w_dx = splat(c.inv_w_dx);
+    let inv_w_dx = zero.splat(c.inv_w_dx);
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
-        let a = &packed[i];
-        let (x, y, vx, vy) = (
-            splat(a.pos.x),
-            splat(a.pos.y),
-            splat(a.vel.x),
-            splat(a.vel.y),
-        );
-        let (rho, p_rho2, r_art) = (splat(a.rho), splat(a.p_rho2), splat(a.r_art));
+        let own = LaneParticle::splat(zero, &packed[i]);
         let (mut acc_x, mut acc_y, mut acc_rho) = (zero, zero, zero);
         for chunk in list.neighbours(i).chunks(LANES) {
             // SAFETY: the caller guarantees AVX-512F.
-            let [bx, by, bvx, bvy, b_rho, b_mass, b_p_rho2, b_r_art] =
+            let [x, y, vx, vy, rho, mass, p_rho2, r_art] =
                 unsafe { NeighbourLanes::transpose_avx512(packed, chunk, i as u32) };
-            let (rx, ry) = (x - bx, y - by);
+            let b = LaneParticle {
+                x,
+                y,
+                vx,
+                vy,
+                rho,
+                mass,
+                p_rho2,
+                r_art,
+            };
+            let (rx, ry) = (own.x - b.x, own.y - b.y);
             let g = PairGeometry::new(
                 rx,
                 ry,
                 |r| kernel.value_and_derivative_lanes(r),
-                |r2| visc.denominator_lanes(rho, b_rho, r2),
+                |r2| visc.denominator_lanes(own.rho, b.rho, r2),
             );
-            let artificial = if ARTIFICIAL {
-                (r_art + b_r_art) * artificial_pressure_factor_lanes(g.w, inv_w_dx, n)
-            } else {
-                zero
-            };
-            let (ux, uy) = (vx - bvx, vy - bvy);
-            let (px, py) = pressure_pair_lanes(b_mass, p_rho2, b_p_rho2, artificial, g.gx, g.gy);
-            let pair = ViscousLanes {
-                m_j: b_mass,
-                rho_i: rho,
-                rho_j: b_rho,
-                r_ij: (rx, ry),
-                u_ij: (ux, uy),
-                grad_w: (g.gx, g.gy),
-            };
-            let (visc_x, visc_y) = visc.pair_with_inverse_lanes(&pair, g.inv_d);
-            acc_x = acc_x + (px + visc_x);
-            acc_y = acc_y + (py + visc_y);
-            acc_rho = acc_rho + continuity_pair_lanes(b_mass, ux, uy, g.gx, g.gy);
+            let [tx, ty, t_rho] = pair_terms(visc, &own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n);
+            acc_x = acc_x + tx;
+            acc_y = acc_y + ty;
+            acc_rho = acc_rho + t_rho;
         }
         let sum = |v: F64x8| v.to_array().iter().sum::<f64>();
         *dvel = DVec2::new(sum(acc_x), sum(acc_y)) + c.gravity;
@@ -172,34 +157,18 @@ pub(crate) mod tests {
                 for chunk in cache.list().neighbours(i).chunks(LANES) {
                     for l in 0..LANES {
                         let b = &packed[chunk.get(l).map_or(i, |&j| j as usize)];
-                        let (rx, ry) = (a.pos.x - b.pos.x, a.pos.y - b.pos.y);
+                        let (a, b) = (LaneParticle::splat(0.0, a), LaneParticle::splat(0.0, b));
+                        let (rx, ry) = (a.x - b.x, a.y - b.y);
                         let g = PairGeometry::new(
                             rx,
                             ry,
                             |r| kernel.value_and_derivative_lanes(r),
                             |r2| visc.denominator_lanes(a.rho, b.rho, r2),
                         );
-                        let artificial = if c.artificial {
-                            (a.r_art + b.r_art)
-                                * artificial_pressure_factor_lanes(g.w, c.inv_w_dx, n)
-                        } else {
-                            0.0
-                        };
-                        let (ux, uy) = (a.vel.x - b.vel.x, a.vel.y - b.vel.y);
-                        let (px, py) =
-                            pressure_pair_lanes(b.mass, a.p_rho2, b.p_rho2, artificial, g.gx, g.gy);
-                        let pair = ViscousLanes {
-                            m_j: b.mass,
-                            rho_i: a.rho,
-                            rho_j: b.rho,
-                            r_ij: (rx, ry),
-                            u_ij: (ux, uy),
-                            grad_w: (g.gx, g.gy),
-                        };
-                        let (vx, vy) = visc.pair_with_inverse_lanes(&pair, g.inv_d);
-                        acc[0][l] += px + vx;
-                        acc[1][l] += py + vy;
-                        acc[2][l] += continuity_pair_lanes(b.mass, ux, uy, g.gx, g.gy);
+                        let t = pair_terms(visc, &a, &b, (rx, ry), &g, c.artificial, c.inv_w_dx, n);
+                        for q in 0..3 {
+                            acc[q][l] += t[q];
+                        }
                     }
                 }
                 let [x, y, rho] = acc.map(|lanes| lanes.iter().sum::<f64>());
