@@ -2,6 +2,7 @@
 
 use crate::{GridBox, NeighbourError, Permutation};
 use glam::DVec2;
+use multiversion::multiversion;
 use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -12,6 +13,26 @@ const CELL_MARGIN: f64 = 1e-9;
 
 /// Marks a particle that could not be binned in the first pass.
 const BAD_CELL: u32 = u32::MAX;
+
+/// Particles per parallel task of the binning.
+const BIN_CHUNK: usize = 4096;
+
+/// The cell of each of `positions` into `cells` ([`BAD_CELL`] for one that
+/// cannot be binned); true if there is such a one.
+///
+/// Compiled also for AVX2 (and AVX-512) and chosen at run time, as the list
+/// build is: there the cell index's `floor` is one `vroundsd`, on baseline
+/// x86-64 a library call, with the same result.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn cells_of(grid: &CellGrid, positions: &[DVec2], cells: &mut [u32]) -> bool {
+    let mut bad = false;
+    for (&p, c) in positions.iter().zip(cells.iter_mut()) {
+        let cell = grid.particle_cell(p).map_or(BAD_CELL, |c| c as u32);
+        bad |= cell == BAD_CELL;
+        *c = cell;
+    }
+    bad
+}
 
 /// A dense grid of square-ish cells with side ≥ the search radius, holding
 /// the particles of each cell contiguously (a cell-linked list in CSR form).
@@ -111,13 +132,15 @@ impl CellGrid {
         }
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.resize(n, 0);
-        positions
-            .par_iter()
-            .zip(cell_of.par_iter_mut())
-            .with_min_len(4096)
-            .for_each(|(&p, c)| *c = self.particle_cell(p).map_or(BAD_CELL, |c| c as u32));
+        // One pass finds the cells and whether any particle has none.
+        let any_bad = positions
+            .par_chunks(BIN_CHUNK)
+            .zip(cell_of.par_chunks_mut(BIN_CHUNK))
+            .map(|(p, c)| cells_of(self, p, c))
+            .reduce(|| false, |a, b| a | b);
         self.cell_of = cell_of;
-        if let Some(bad) = self.cell_of.par_iter().position_first(|&c| c == BAD_CELL) {
+        let first_bad = || self.cell_of.par_iter().position_first(|&c| c == BAD_CELL);
+        if let Some(bad) = any_bad.then(first_bad).flatten() {
             self.clear();
             let position = positions[bad];
             return Err(self.binning_error(bad, position));
@@ -161,7 +184,7 @@ impl CellGrid {
     }
 
     /// The linear cell of a particle, or `None` if it cannot be binned.
-    #[inline]
+    #[inline(always)]
     fn particle_cell(&self, p: DVec2) -> Option<usize> {
         let cx = self.axis_cell(p.x, 0, self.bbox.periodic_x, false)?;
         let cy = self.axis_cell(p.y, 1, self.bbox.periodic_y, false)?;
