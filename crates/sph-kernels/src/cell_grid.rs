@@ -18,20 +18,24 @@ const BAD_CELL: u32 = u32::MAX;
 const BIN_CHUNK: usize = 4096;
 
 /// The cell of each of `positions` into `cells` ([`BAD_CELL`] for one that
-/// cannot be binned); true if there is such a one.
+/// cannot be binned), and the index of the first such one.
 ///
 /// Compiled also for AVX2 (and AVX-512) and chosen at run time, as the list
 /// build is: there the cell index's `floor` is one `vroundsd`, on baseline
 /// x86-64 a library call, with the same result.
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn cells_of(grid: &CellGrid, positions: &[DVec2], cells: &mut [u32]) -> bool {
-    let mut bad = false;
-    for (&p, c) in positions.iter().zip(cells.iter_mut()) {
-        let cell = grid.particle_cell(p).map_or(BAD_CELL, |c| c as u32);
-        bad |= cell == BAD_CELL;
-        *c = cell;
+fn cells_of(grid: &CellGrid, positions: &[DVec2], cells: &mut [u32]) -> Option<usize> {
+    let mut first_bad = None;
+    for (k, (&p, c)) in positions.iter().zip(cells.iter_mut()).enumerate() {
+        *c = match grid.particle_cell(p) {
+            Some(cell) => cell as u32,
+            None => {
+                first_bad = first_bad.or(Some(k));
+                BAD_CELL
+            }
+        };
     }
-    bad
+    first_bad
 }
 
 /// A dense grid of square-ish cells with side ≥ the search radius, holding
@@ -132,15 +136,16 @@ impl CellGrid {
         }
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.resize(n, 0);
-        // One pass finds the cells and whether any particle has none.
-        let any_bad = positions
+        // One pass finds the cells and the first particle without one
+        // (`reduce` combines the chunks in order, so `or` keeps the first).
+        let first_bad = positions
             .par_chunks(BIN_CHUNK)
             .zip(cell_of.par_chunks_mut(BIN_CHUNK))
-            .map(|(p, c)| cells_of(self, p, c))
-            .reduce(|| false, |a, b| a | b);
+            .enumerate()
+            .map(|(k, (p, c))| cells_of(self, p, c).map(|j| k * BIN_CHUNK + j))
+            .reduce(|| None, Option::or);
         self.cell_of = cell_of;
-        let first_bad = || self.cell_of.par_iter().position_first(|&c| c == BAD_CELL);
-        if let Some(bad) = any_bad.then(first_bad).flatten() {
+        if let Some(bad) = first_bad {
             self.clear();
             let position = positions[bad];
             return Err(self.binning_error(bad, position));

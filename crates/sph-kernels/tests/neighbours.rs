@@ -215,6 +215,25 @@ fn periodic_axis_accepts_and_wraps_outside_particles() {
     );
 }
 
+/// Among offenders in several of the binning's parallel chunks (4,096
+/// particles each), the lowest-indexed one is named, whichever chunk
+/// finishes first.
+#[test]
+fn the_first_offender_is_named_across_chunks() {
+    let mut pos = vec![DVec2::splat(0.5); 20_000];
+    for (k, &i) in [17_000usize, 9_100, 4_500, 12_345].iter().enumerate() {
+        pos[i] = DVec2::new(2.0 + k as f64, 0.5);
+    }
+    for _ in 0..20 {
+        match CellGrid::build(unit_box(), 0.1, &pos).unwrap_err() {
+            NeighbourError::OutsideBox {
+                index, position, ..
+            } => assert_eq!((index, position), (4_500, DVec2::new(4.0, 0.5))),
+            other => panic!("wrong error {other:?}"),
+        }
+    }
+}
+
 #[test]
 fn non_finite_position_is_an_error() {
     let pos = [DVec2::splat(0.5), DVec2::new(f64::NAN, 0.5)];
