@@ -35,6 +35,7 @@ mod rates_avx2;
 #[cfg(target_arch = "x86_64")]
 mod rates_avx512;
 mod rates_f32;
+mod rates_pair_once;
 mod rk4;
 mod settings;
 pub mod shepard;
@@ -53,8 +54,8 @@ pub use particles::Particles;
 pub use phase_times::PhaseTimes;
 pub use rates::{FluidRates, PressureFields, evaluate_fluid_rates};
 pub use settings::{
-    ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, PairPrecision, Shifting,
-    TimeStepLimits, Viscosity,
+    ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, PairLoop, PairPrecision,
+    Shifting, TimeStepLimits, Viscosity,
 };
 pub use solver::{Clock, Solver};
 pub use timestep::{TimeStep, stable_time_step};

@@ -85,6 +85,13 @@ impl NeighbourCache {
         Ok(true)
     }
 
+    /// Whether the list's builds put each particle's neighbours `j > i`
+    /// first ([`NeighbourList::set_upper_first`]); marks the cache stale.
+    pub fn set_upper_first(&mut self, upper_first: bool) {
+        self.list.set_upper_first(upper_first);
+        self.fresh = false;
+    }
+
     /// Marks the cache stale (after the particles were reordered or replaced).
     pub fn invalidate(&mut self) {
         self.fresh = false;

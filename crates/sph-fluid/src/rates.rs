@@ -14,8 +14,9 @@ use crate::rates_avx2::rates_of_block_avx2;
 #[cfg(target_arch = "x86_64")]
 use crate::rates_avx512::rates_of_block_avx512;
 use crate::rates_f32::{PairInput32, evaluate_fluid_rates_f32};
+use crate::rates_pair_once::{block_size, pair_once_loop};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
-use crate::{DensityFilter, FluidSettings, PairPrecision, Particles, Tait, Viscosity};
+use crate::{DensityFilter, FluidSettings, PairLoop, PairPrecision, Particles, Tait, Viscosity};
 use glam::DVec2;
 use multiversion::multiversion;
 #[cfg(target_arch = "x86_64")]
@@ -163,6 +164,8 @@ pub(crate) struct PairConstants {
     pub(crate) inv_gamma: f64,
     /// `η² = 0.01 h²`, keeping the δ-SPH term finite for close pairs.
     pub(crate) eta2: f64,
+    /// Whether [`PairLoop::EachPairOnce`] was asked for.
+    pub(crate) each_pair_once: bool,
 }
 
 /// Evaluates Eq. 3 and Eq. 4 (with gravity) for every particle into `rates`.
@@ -211,14 +214,10 @@ pub(crate) struct PairInputs<'a> {
     pub(crate) bbox: &'a GridBox,
 }
 
-fn with_viscosity<K: Kernel>(
-    kernel: K,
-    settings: &FluidSettings,
-    inputs: PairInputs<'_>,
-    rates: &mut FluidRates,
-) {
+/// The constants of one evaluation with `settings` and `kernel`.
+pub(crate) fn pair_constants<K: Kernel>(settings: &FluidSettings, kernel: &K) -> PairConstants {
     let h = settings.h();
-    let consts = PairConstants {
+    PairConstants {
         gravity: settings.gravity,
         artificial: settings.artificial_pressure.enabled,
         n: settings.artificial_pressure.n,
@@ -231,7 +230,18 @@ fn with_viscosity<K: Kernel>(
         tait_b: settings.tait_b(),
         inv_gamma: 1.0 / settings.gamma,
         eta2: 0.01 * h * h,
-    };
+        each_pair_once: settings.pair_loop == PairLoop::EachPairOnce,
+    }
+}
+
+fn with_viscosity<K: Kernel>(
+    kernel: K,
+    settings: &FluidSettings,
+    inputs: PairInputs<'_>,
+    rates: &mut FluidRates,
+) {
+    let h = settings.h();
+    let consts = pair_constants(settings, &kernel);
     match settings.viscosity {
         Viscosity::LoShao { eta_over_h } => {
             let visc = LoShao::new(settings.nu, eta_over_h, h);
@@ -279,7 +289,10 @@ fn with_periodicity<K: Kernel, V: ViscousTerm, const N: u32>(
 /// The pair loop; `N` is the artificial-pressure exponent when it is known
 /// at compile time, 0 for "read it from `c.n`", and `PERIODIC` whether the
 /// box is periodic ([`GridBox::is_periodic`]). Particles go to the threads in blocks;
-/// each block is one call of [`rates_of_block`].
+/// each block is one call of [`rates_of_block`]. With
+/// [`PairLoop::EachPairOnce`], a list built upper first, no periodicity,
+/// no δ-SPH and a span that leaves enough blocks, `rates_pair_once.rs`
+/// takes the pairs instead.
 fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
     kernel: K,
     visc: V,
@@ -289,6 +302,20 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
 ) {
     const BLOCK: usize = 256;
     rates.resize(inputs.packed.len());
+    if c.each_pair_once && !PERIODIC && c.delta_h_c0 == 0.0 && inputs.list.is_upper_first() {
+        let n = inputs.packed.len();
+        if let Some(blocks) = block_size(inputs.list.span(), n) {
+            return pair_once_loop::<K, V, N>(
+                kernel,
+                visc,
+                &c,
+                inputs.packed,
+                inputs.list,
+                blocks,
+                rates,
+            );
+        }
+    }
     rates
         .dvel
         .par_chunks_mut(BLOCK)

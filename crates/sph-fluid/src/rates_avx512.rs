@@ -223,6 +223,7 @@ pub(crate) mod tests {
                 tait_b: settings.tait_b(),
                 inv_gamma: 1.0 / settings.gamma,
                 eta2: 0.01 * h * h,
+                each_pair_once: false,
             };
             let compare =
                 |name: &str, got: (Vec<DVec2>, Vec<f64>), want: (Vec<DVec2>, Vec<f64>)| {

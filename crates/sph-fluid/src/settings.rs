@@ -54,6 +54,10 @@ pub struct FluidSettings {
     /// the viscous term): `F64` (the default) or `F32`, faster on CPUs
     /// without AVX-512 (docs/performance.md, step 15).
     pub pair_precision: PairPrecision,
+    /// How the `f64` pair loop visits the pairs: `Gather` (the default)
+    /// evaluates each pair from both sides, `EachPairOnce` once, its terms
+    /// given to both particles (docs/performance.md, step 22).
+    pub pair_loop: PairLoop,
 }
 
 impl Default for FluidSettings {
@@ -76,6 +80,7 @@ impl Default for FluidSettings {
             time_step: TimeStepLimits::default(),
             neighbour_skin_over_h: 0.2,
             pair_precision: PairPrecision::F64,
+            pair_loop: PairLoop::Gather,
         }
     }
 }
@@ -343,6 +348,22 @@ pub enum PairPrecision {
     F64,
     /// Single precision for the pair loop only.
     F32,
+}
+
+/// How the `f64` pair loop of Eq. 3 and Eq. 4 visits the pairs. Both give
+/// the same sums up to rounding: the terms are the same, added in another
+/// order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum PairLoop {
+    /// Each particle gathers its terms from all its neighbours, so every
+    /// pair is evaluated twice (the default).
+    #[default]
+    Gather,
+    /// Each pair once, by the particle with the lower index, whose terms
+    /// go to both particles (Newton's third law holds pair by pair): half
+    /// the arithmetic. Used where the gather's SIMD blocks are (`F64`, a
+    /// box without periodicity, no δ-SPH); the gather elsewhere.
+    EachPairOnce,
 }
 
 /// The time integrator.

@@ -8,7 +8,10 @@ use crate::rk4::StepBuffers;
 use crate::shepard::{Hydrostatic, ShepardSum, shepard_sums};
 use crate::shifting::{concentration_gradient, shifting_diffusivity};
 use crate::timestep::TimeStep;
-use crate::{DensityFilter, FluidError, FluidSettings, IntegratorKind, Particles, Shifting, Tait};
+use crate::{
+    DensityFilter, FluidError, FluidSettings, IntegratorKind, PairLoop, PairPrecision, Particles,
+    Shifting, Tait,
+};
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{CellGrid, GridBox, NeighbourError};
@@ -73,7 +76,13 @@ impl Solver {
             .check_lengths()
             .map_err(FluidError::Inconsistent)?;
         let h = settings.h();
-        let neighbours = NeighbourCache::new(bbox, 2.0 * h, settings.neighbour_skin_over_h * h)?;
+        let mut neighbours =
+            NeighbourCache::new(bbox, 2.0 * h, settings.neighbour_skin_over_h * h)?;
+        // Each pair once reads each list's `j > i` (rates_pair_once.rs).
+        neighbours.set_upper_first(
+            settings.pair_loop == PairLoop::EachPairOnce
+                && settings.pair_precision == PairPrecision::F64,
+        );
         let eos = Tait::new(settings.rho0, settings.c0, settings.gamma);
         Ok(Self {
             settings,

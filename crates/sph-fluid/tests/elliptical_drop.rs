@@ -4,7 +4,7 @@
 
 use sph_fluid::analytic::EllipticalDrop;
 use sph_fluid::kernels::DVec2;
-use sph_fluid::{FluidSettings, IntegratorKind, PairPrecision};
+use sph_fluid::{FluidSettings, IntegratorKind, PairLoop, PairPrecision};
 
 #[test]
 fn elliptical_drop_semi_axes_match_theory_within_one_percent() {
@@ -24,10 +24,29 @@ fn elliptical_drop_matches_theory_with_the_symplectic_integrator() {
     drop_matches_theory(PairPrecision::F64, IntegratorKind::Symplectic);
 }
 
+/// The same drop, with the same tolerance, each pair evaluated once.
+#[test]
+fn elliptical_drop_matches_theory_with_each_pair_once() {
+    drop_matches_theory_with(
+        PairPrecision::F64,
+        IntegratorKind::Rk4,
+        PairLoop::EachPairOnce,
+    );
+}
+
 fn drop_matches_theory(pair_precision: PairPrecision, integrator: IntegratorKind) {
+    drop_matches_theory_with(pair_precision, integrator, PairLoop::Gather);
+}
+
+fn drop_matches_theory_with(
+    pair_precision: PairPrecision,
+    integrator: IntegratorKind,
+    pair_loop: PairLoop,
+) {
     let settings = FluidSettings {
         pair_precision,
         integrator,
+        pair_loop,
         dx: 0.04,
         // The drop stretches 2:1, so the particle spacing along y grows to
         // 2 dx. With the paper's h = 1.33 dx that is 1.5 h at t = 0.008 s and the
@@ -47,7 +66,7 @@ fn drop_matches_theory(pair_precision: PairPrecision, integrator: IntegratorKind
         .clone();
     let ((err_a, err_b), solver) = drop.run(settings, 0.008).unwrap();
     println!(
-        "{pair_precision:?}, {integrator:?}: t = {:.5} s, {} steps: semi-axis errors a {:.3}%, b {:.3}%",
+        "{pair_precision:?}, {integrator:?}, {pair_loop:?}: t = {:.5} s, {} steps: semi-axis errors a {:.3}%, b {:.3}%",
         solver.clock().time,
         solver.clock().step,
         100.0 * err_a,

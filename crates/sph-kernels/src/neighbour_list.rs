@@ -18,11 +18,23 @@ const BLOCK: usize = 1024;
 /// of threads. With a skin `s` the list radius is `support + s`, and the list
 /// stays valid while no particle has moved more than `s/2` since it was built
 /// (see [`SkinTracker`]): one build can serve all four RK4 stages.
+///
+/// With [`NeighbourList::set_upper_first`] each particle's list holds its
+/// neighbours `j > i` first, each part in the visiting order, so that a
+/// loop that takes each pair once reads [`NeighbourList::upper`].
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
     radius: f64,
     offsets: Vec<u32>,
     indices: Vec<u32>,
+    /// Whether each list holds its `j > i` first.
+    upper_first: bool,
+    /// Where each particle's `j > i` end (absolute, into `indices`);
+    /// empty unless `upper_first`.
+    upper_ends: Vec<u32>,
+    /// The largest `|j − i|` of any pair of an upper-first build (0
+    /// without pairs or otherwise).
+    span: u32,
     /// Each block's counts and neighbours, kept between rebuilds so that a
     /// rebuild allocates nothing once the sizes have settled.
     blocks: Vec<BlockList>,
@@ -32,6 +44,12 @@ pub struct NeighbourList {
 #[derive(Debug, Clone, Default)]
 struct BlockList {
     counts: Vec<u32>,
+    /// Each particle's count of neighbours `j > i` (when upper first).
+    upper_counts: Vec<u32>,
+    /// The block's largest `|j − i|` (when upper first).
+    span: u32,
+    /// Scratch for one particle's neighbours `j < i` (when upper first).
+    lower: Vec<u32>,
     /// The block's neighbours are `found[..len]`; the rest is scratch
     /// space, kept between rebuilds so that it is not zeroed again.
     found: Vec<u32>,
@@ -80,6 +98,7 @@ impl NeighbourList {
             )));
         }
         self.radius = radius;
+        let upper_first = self.upper_first;
         let r2_max = radius * radius;
         let bbox = grid.bbox();
         let nblocks = positions.len().div_ceil(BLOCK);
@@ -95,7 +114,13 @@ impl NeighbourList {
                 } else {
                     collect_block::<false>(grid, positions, first, chunk, r2_max, block);
                 }
+                block.span = if upper_first {
+                    partition_upper_first(first, block)
+                } else {
+                    0
+                };
             });
+        self.span = self.blocks.iter().map(|b| b.span).max().unwrap_or(0);
 
         let total: usize = self.blocks.iter().map(|b| b.len).sum();
         if total >= u32::MAX as usize {
@@ -106,25 +131,36 @@ impl NeighbourList {
         self.offsets.resize(positions.len() + 1, 0);
         self.indices.resize(total, 0);
         self.offsets[0] = 0;
-        // (offsets, indices, first index) of each block.
+        self.upper_ends
+            .resize(if upper_first { positions.len() } else { 0 }, 0);
+        // (offsets, upper ends, indices, first index) of each block.
         let mut parts = Vec::with_capacity(nblocks);
         let (mut offsets_rest, mut indices_rest) = (&mut self.offsets[1..], &mut self.indices[..]);
+        let mut ends_rest = &mut self.upper_ends[..];
         let mut start = 0u32;
         for block in &self.blocks {
             let (o, o_rest) = offsets_rest.split_at_mut(block.counts.len());
             let (ix, ix_rest) = indices_rest.split_at_mut(block.len);
-            parts.push((o, ix, start));
+            let (e, e_rest) =
+                ends_rest.split_at_mut(if upper_first { block.counts.len() } else { 0 });
+            parts.push((o, e, ix, start));
             start += block.len as u32;
-            (offsets_rest, indices_rest) = (o_rest, ix_rest);
+            (offsets_rest, indices_rest, ends_rest) = (o_rest, ix_rest, e_rest);
         }
         self.blocks
             .par_iter()
             .zip(parts)
-            .for_each(|(block, (offsets, indices, start))| {
+            .for_each(|(block, (offsets, ends, indices, start))| {
                 let mut running = start;
                 for (o, &c) in offsets.iter_mut().zip(&block.counts) {
                     running += c;
                     *o = running;
+                }
+                // Each particle's upper part ends `upper_count` past its start.
+                let mut begin = start;
+                for ((e, &c), &u) in ends.iter_mut().zip(&block.counts).zip(&block.upper_counts) {
+                    *e = begin + u;
+                    begin += c;
                 }
                 indices.copy_from_slice(block.neighbours());
             });
@@ -135,6 +171,36 @@ impl NeighbourList {
     #[inline]
     pub fn neighbours(&self, i: usize) -> &[u32] {
         &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// Whether the next builds put each particle's neighbours `j > i`
+    /// first ([`NeighbourList::upper`]); off by default. It changes the
+    /// order of each list, not its contents.
+    pub fn set_upper_first(&mut self, upper_first: bool) {
+        self.upper_first = upper_first;
+    }
+
+    /// Whether the list was built with its neighbours `j > i` first.
+    pub fn is_upper_first(&self) -> bool {
+        self.upper_first && self.upper_ends.len() == self.len()
+    }
+
+    /// The neighbours `j > i` of particle `i`, in the visiting order: the
+    /// front of [`NeighbourList::neighbours`] when the list was built
+    /// upper first, empty otherwise.
+    #[inline]
+    pub fn upper(&self, i: usize) -> &[u32] {
+        match self.upper_ends.get(i) {
+            Some(&end) => &self.indices[self.offsets[i] as usize..end as usize],
+            None => &[],
+        }
+    }
+
+    /// The largest `|j − i|` of any pair of an upper-first build (0
+    /// without pairs, and not measured otherwise): particle `i`'s
+    /// neighbours all lie in `i − span..=i + span`.
+    pub fn span(&self) -> usize {
+        self.span as usize
     }
 
     /// The radius the list was built with (support plus skin).
@@ -222,6 +288,45 @@ fn collect_block<const PERIODIC: bool>(
         block.counts.push((len - before) as u32);
     }
     block.len = len;
+}
+
+/// Reorders each list of `block` (particles `first`, `first + 1`, …) so
+/// that its neighbours `j > i` come first, both parts keeping their order,
+/// records their counts, and returns the block's largest `j − i`.
+fn partition_upper_first(first: u32, block: &mut BlockList) -> u32 {
+    let BlockList {
+        counts,
+        upper_counts,
+        found,
+        lower,
+        ..
+    } = block;
+    upper_counts.clear();
+    let (mut begin, mut span) = (0usize, 0u32);
+    for (i, &c) in (first..).zip(counts.iter()) {
+        let list = &mut found[begin..begin + c as usize];
+        if lower.len() < list.len() {
+            lower.resize(list.len(), 0);
+        }
+        // Without branches: whether `j > i` is a coin toss for the
+        // branch predictor. Each `j` is written to both parts and the
+        // part's end moves on by its side; `upper ≤ k`, so the writes
+        // never pass the reads.
+        let (mut upper, mut below) = (0, 0);
+        for k in 0..list.len() {
+            let j = list[k];
+            let up = usize::from(j > i);
+            list[upper] = j;
+            lower[below] = j;
+            upper += up;
+            below += 1 - up;
+            span = span.max(j.abs_diff(i));
+        }
+        list[upper..].copy_from_slice(&lower[..below]);
+        upper_counts.push(upper as u32);
+        begin += c as usize;
+    }
+    span
 }
 
 /// Tracks how far particles have moved since a neighbour list was built, to

@@ -112,6 +112,36 @@ proptest! {
         }
     }
 
+    /// Built upper first, each particle's list is the default list's
+    /// neighbours `j > i` in their order, then its `j < i` in theirs;
+    /// `upper` is the first part and `span` the largest `|j − i|`.
+    #[test]
+    fn upper_first_reorders_each_list_and_measures_the_span(scene in scene()) {
+        let mut grid = CellGrid::new(scene.bbox, scene.radius).unwrap();
+        let pos = positions(&scene, &grid);
+        grid.rebuild(&pos).unwrap();
+        let plain = NeighbourList::build(&grid, &pos, scene.radius).unwrap();
+        prop_assert!(!plain.is_upper_first());
+        let mut list = NeighbourList::default();
+        list.set_upper_first(true);
+        list.rebuild(&grid, &pos, scene.radius).unwrap();
+        prop_assert!(list.is_upper_first());
+        let mut span = 0;
+        for i in 0..pos.len() {
+            let all = plain.neighbours(i);
+            let upper: Vec<u32> = all.iter().copied().filter(|&j| j as usize > i).collect();
+            let lower: Vec<u32> = all.iter().copied().filter(|&j| (j as usize) < i).collect();
+            prop_assert_eq!(list.upper(i), &upper[..], "particle {}", i);
+            prop_assert_eq!(list.neighbours(i), &[upper, lower].concat()[..], "particle {}", i);
+            span = all.iter().map(|&j| (j as usize).abs_diff(i)).fold(span, usize::max);
+        }
+        prop_assert_eq!(list.span(), span);
+        list.set_upper_first(false);
+        list.rebuild(&grid, &pos, scene.radius).unwrap();
+        prop_assert!(!list.is_upper_first());
+        prop_assert_eq!(list.indices(), plain.indices());
+    }
+
     /// A smaller list radius than the grid's gives the brute-force set for
     /// that radius, and point queries agree with brute force too.
     #[test]

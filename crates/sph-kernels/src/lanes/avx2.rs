@@ -25,6 +25,12 @@ impl F64x4 {
         Self(v)
     }
 
+    /// The register.
+    #[inline(always)]
+    pub fn into_register(self) -> __m256d {
+        self.0
+    }
+
     /// `x` in every lane.
     ///
     /// # Safety
