@@ -3,8 +3,9 @@
 //! `cargo bench -p sph-kernels --bench neighbours`
 //!
 //! Three phases per lattice size (10k, 100k, 1M particles) and thread count
-//! (1, 2): the counting-sort grid build, the CSR neighbour-list build, and a
-//! pair loop that sums W over each particle's neighbours (a stand-in for one
+//! (1, 2): the counting-sort grid build, the CSR neighbour-list build (on
+//! the lattice as generated, sorted by cell, and sorted with each
+//! particle's `j > i` first), and a pair loop that sums W over each particle's neighbours (a stand-in for one
 //! SPH evaluation).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -98,6 +99,17 @@ fn bench_neighbours(c: &mut Criterion) {
                     b.iter(|| l.rebuild(&sorted_grid, black_box(&sorted), radius).unwrap())
                 })
             });
+            // Each particle's `j > i` first, as each pair once reads it.
+            let mut l = list.clone();
+            l.set_upper_first(true);
+            group.bench_function(
+                BenchmarkId::new("list_build_sorted_upper_first", threads),
+                |b| {
+                    pool.install(|| {
+                        b.iter(|| l.rebuild(&sorted_grid, black_box(&sorted), radius).unwrap())
+                    })
+                },
+            );
             let mut out = vec![0.0; lat.positions.len()];
             group.bench_function(BenchmarkId::new("pair_sum_w", threads), |b| {
                 pool.install(|| {

@@ -109,16 +109,20 @@ impl NeighbourList {
             .enumerate()
             .for_each(|(b, (chunk, block))| {
                 let first = (b * BLOCK) as u32;
-                if bbox.is_periodic() {
-                    collect_block::<true>(grid, positions, first, chunk, r2_max, block);
-                } else {
-                    collect_block::<false>(grid, positions, first, chunk, r2_max, block);
+                match (bbox.is_periodic(), upper_first) {
+                    (true, false) => {
+                        collect_block::<true, false>(grid, positions, first, chunk, r2_max, block)
+                    }
+                    (false, false) => {
+                        collect_block::<false, false>(grid, positions, first, chunk, r2_max, block)
+                    }
+                    (true, true) => {
+                        collect_block::<true, true>(grid, positions, first, chunk, r2_max, block)
+                    }
+                    (false, true) => {
+                        collect_block::<false, true>(grid, positions, first, chunk, r2_max, block)
+                    }
                 }
-                block.span = if upper_first {
-                    partition_upper_first(first, block)
-                } else {
-                    0
-                };
             });
         self.span = self.blocks.iter().map(|b| b.span).max().unwrap_or(0);
 
@@ -244,7 +248,7 @@ impl NeighbourList {
 /// x86-64, and a bounded box's candidates are tested four at a time
 /// (`within_radius`), with the same list.
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
-fn collect_block<const PERIODIC: bool>(
+fn collect_block<const PERIODIC: bool, const UPPER_FIRST: bool>(
     grid: &CellGrid,
     positions: &[DVec2],
     first: u32,
@@ -254,16 +258,27 @@ fn collect_block<const PERIODIC: bool>(
 ) {
     let bbox = grid.bbox();
     let sorted = grid.sorted_indices();
-    let found = &mut block.found;
-    block.counts.clear();
+    let BlockList {
+        counts,
+        upper_counts,
+        found,
+        lower,
+        span,
+        ..
+    } = block;
+    counts.clear();
+    upper_counts.clear();
+    *span = 0;
     // Whether this clone was compiled for AVX2 (and so the CPU has it).
     #[cfg(target_arch = "x86_64")]
     let avx2 = !PERIODIC && target_cfg_f!(target_feature = "avx2");
     // `found` past `len` is scratch space: it grows when a particle's
-    // candidates might not fit.
+    // candidates might not fit. Upper first, a particle's `j < i` go to
+    // `lower` and follow its `j > i` once all its cells are seen.
     let mut len = 0;
     for (i, &pi) in (first..).zip(chunk) {
         let before = len;
+        let mut below = 0;
         for range in grid.stencil_ranges(pi).as_slice() {
             let candidates = &sorted[range.clone()];
             let need = len + candidates.len() + within_radius::SLACK;
@@ -271,62 +286,62 @@ fn collect_block<const PERIODIC: bool>(
                 found.resize(need.max(2 * found.len()), 0);
             }
             let slots = &mut found[len..];
+            let lower_slots: &mut [u32] = if UPPER_FIRST {
+                let need = below + candidates.len() + within_radius::SLACK;
+                if lower.len() < need {
+                    lower.resize(need.max(2 * lower.len()), 0);
+                }
+                &mut lower[below..]
+            } else {
+                &mut []
+            };
             #[cfg(target_arch = "x86_64")]
             if avx2 {
                 // SAFETY: this clone was compiled for, and chosen on, a CPU
-                // with AVX2; `slots` holds the candidates and the slack.
-                len += unsafe {
-                    within_radius::append_within_avx2(positions, candidates, pi, i, r2_max, slots)
+                // with AVX2; `slots` (and `lower_slots`) hold the candidates
+                // and the slack.
+                let (a, b) = unsafe {
+                    within_radius::append_within_avx2::<UPPER_FIRST>(
+                        positions,
+                        candidates,
+                        pi,
+                        i,
+                        r2_max,
+                        slots,
+                        lower_slots,
+                    )
                 };
+                (len, below) = (len + a, below + b);
                 continue;
             }
             let image = |d| if PERIODIC { bbox.min_image(d) } else { d };
-            len += within_radius::append_within_image(
-                positions, candidates, pi, i, r2_max, slots, image,
+            let (a, b) = within_radius::append_within_image::<UPPER_FIRST>(
+                positions,
+                candidates,
+                pi,
+                i,
+                r2_max,
+                slots,
+                lower_slots,
+                image,
             );
+            (len, below) = (len + a, below + b);
         }
-        block.counts.push((len - before) as u32);
+        if UPPER_FIRST {
+            // The largest `j − i` of the upper part is the span: the
+            // relation is symmetric, so the lower parts hold the same gaps.
+            let upper = &found[before..len];
+            *span = upper.iter().fold(*span, |s, &j| s.max(j - i));
+            upper_counts.push((len - before) as u32);
+            if found.len() < len + below {
+                found.resize((len + below).max(2 * found.len()), 0);
+            }
+            found[len..len + below].copy_from_slice(&lower[..below]);
+            len += below;
+        }
+        counts.push((len - before) as u32);
     }
     block.len = len;
-}
-
-/// Reorders each list of `block` (particles `first`, `first + 1`, …) so
-/// that its neighbours `j > i` come first, both parts keeping their order,
-/// records their counts, and returns the block's largest `j − i`.
-fn partition_upper_first(first: u32, block: &mut BlockList) -> u32 {
-    let BlockList {
-        counts,
-        upper_counts,
-        found,
-        lower,
-        ..
-    } = block;
-    upper_counts.clear();
-    let (mut begin, mut span) = (0usize, 0u32);
-    for (i, &c) in (first..).zip(counts.iter()) {
-        let list = &mut found[begin..begin + c as usize];
-        if lower.len() < list.len() {
-            lower.resize(list.len(), 0);
-        }
-        // Without branches: whether `j > i` is a coin toss for the
-        // branch predictor. Each `j` is written to both parts and the
-        // part's end moves on by its side; `upper ≤ k`, so the writes
-        // never pass the reads.
-        let (mut upper, mut below) = (0, 0);
-        for k in 0..list.len() {
-            let j = list[k];
-            let up = usize::from(j > i);
-            list[upper] = j;
-            lower[below] = j;
-            upper += up;
-            below += 1 - up;
-            span = span.max(j.abs_diff(i));
-        }
-        list[upper..].copy_from_slice(&lower[..below]);
-        upper_counts.push(upper as u32);
-        begin += c as usize;
-    }
-    span
 }
 
 /// Tracks how far particles have moved since a neighbour list was built, to

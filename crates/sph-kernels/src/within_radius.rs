@@ -17,9 +17,10 @@ use glam::DVec2;
 pub(crate) const SLACK: usize = 8;
 
 /// Appends to the front of `slots` every `j` of `candidates`, in order, with
-/// `j ≠ own` and `|p_i − positions[j]|² < r2_max`, and returns how many.
-#[inline(always)]
-pub(crate) fn append_within(
+/// `j ≠ own` and `|p_i − positions[j]|² < r2_max`, and returns how many
+/// (the reference of the tests).
+#[cfg(test)]
+fn append_within(
     positions: &[DVec2],
     candidates: &[u32],
     pi: DVec2,
@@ -27,33 +28,61 @@ pub(crate) fn append_within(
     r2_max: f64,
     slots: &mut [u32],
 ) -> usize {
-    append_within_image(positions, candidates, pi, own, r2_max, slots, |d| d)
+    let image = |d| d;
+    append_within_image::<false>(
+        positions,
+        candidates,
+        pi,
+        own,
+        r2_max,
+        slots,
+        &mut [],
+        image,
+    )
+    .0
 }
 
 /// [`append_within`] for the separations `image(p_i − x_j)` (a periodic
-/// box's minimum image).
+/// box's minimum image). With `SPLIT` the neighbours `j > own` go to
+/// `slots` and the others to `lower`, each in order, and the two counts
+/// come back; without it every neighbour goes to `slots` (and the second
+/// count is 0). `lower` must then hold as many as `slots`.
 ///
 /// Branch-free: every candidate is written to the next free slot, which
 /// only advances for a neighbour. A data-dependent branch here is
 /// mispredicted for about a third of the candidates.
 #[inline(always)]
-pub(crate) fn append_within_image(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn append_within_image<const SPLIT: bool>(
     positions: &[DVec2],
     candidates: &[u32],
     pi: DVec2,
     own: u32,
     r2_max: f64,
     slots: &mut [u32],
+    lower: &mut [u32],
     image: impl Fn(DVec2) -> DVec2,
-) -> usize {
+) -> (usize, usize) {
     let slots = &mut slots[..candidates.len()];
-    let mut n = 0;
+    let (mut n, mut m) = (0, 0);
+    if SPLIT {
+        let lower = &mut lower[..candidates.len()];
+        for &j in candidates {
+            let d = image(pi - positions[j as usize]);
+            let keep = (j != own) & (d.length_squared() < r2_max);
+            slots[n] = j;
+            lower[m] = j;
+            n += usize::from(keep & (j > own));
+            m += usize::from(keep & (j < own));
+        }
+        return (n, m);
+    }
     for &j in candidates {
         let d = image(pi - positions[j as usize]);
         slots[n] = j;
         n += usize::from((j != own) & (d.length_squared() < r2_max));
     }
-    n
+    (n, m)
 }
 
 /// For each 4-bit keep mask, the lanes to move to the front, in order.
@@ -85,26 +114,31 @@ const fn pack_table() -> [[i32; 4]; 16] {
 /// gather instead was twice as slow as the scalar loop on the Intel machine
 /// of docs/performance.md (step 16).
 ///
+/// With `SPLIT`, as for [`append_within_image`]: the neighbours `j > own`
+/// to `slots`, the others to `lower`.
+///
 /// # Safety
-/// The CPU must have AVX2, and `slots` must hold `candidates.len() +
-/// SLACK`.
+/// The CPU must have AVX2, and `slots` (and with `SPLIT`, `lower`) must
+/// hold `candidates.len() + SLACK`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-pub(crate) unsafe fn append_within_avx2(
+pub(crate) unsafe fn append_within_avx2<const SPLIT: bool>(
     positions: &[DVec2],
     candidates: &[u32],
     pi: DVec2,
     own: u32,
     r2_max: f64,
     slots: &mut [u32],
-) -> usize {
+    lower: &mut [u32],
+) -> (usize, usize) {
     use std::arch::x86_64::*;
     assert!(slots.len() >= candidates.len() + SLACK);
+    assert!(!SPLIT || lower.len() >= candidates.len() + SLACK);
     let pxy = _mm256_setr_pd(pi.x, pi.y, pi.x, pi.y);
     let r2 = _mm256_set1_pd(r2_max);
     let own4 = _mm_set1_epi32(own as i32);
     let steps = _mm_setr_epi32(0, 1, 2, 3);
-    let mut n = 0;
+    let (mut n, mut m) = (0, 0);
     let mut fours = candidates.chunks_exact(4);
     for four in &mut fours {
         let first = four[0] as usize;
@@ -116,13 +150,23 @@ pub(crate) unsafe fn append_within_avx2(
             (j, _mm_movemask_epi8(_mm_cmpeq_epi32(j, run)) == 0xFFFF)
         };
         let Some(run) = positions.get(first..first + 4).filter(|_| consecutive) else {
-            let tail = &mut slots[n..];
-            n += append_within(positions, four, pi, own, r2_max, tail);
+            let image = |d| d;
+            let (a, b) = append_within_image::<SPLIT>(
+                positions,
+                four,
+                pi,
+                own,
+                r2_max,
+                &mut slots[n..],
+                if SPLIT { &mut lower[m..] } else { &mut [] },
+                image,
+            );
+            (n, m) = (n + a, m + b);
             continue;
         };
         // SAFETY: AVX2 as above; the loads read the four positions of
-        // `run`; the store writes four slots at `n ≤` the candidates seen,
-        // inside the slack asserted above.
+        // `run`; the stores write four slots at `n ≤` (and `m ≤`) the
+        // candidates seen, inside the slack asserted above.
         unsafe {
             let xy = run.as_ptr() as *const f64;
             let d01 = _mm256_sub_pd(pxy, _mm256_loadu_pd(xy));
@@ -134,14 +178,39 @@ pub(crate) unsafe fn append_within_avx2(
             let near = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(d2, r2)) as usize;
             let same = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j, own4))) as usize;
             let keep = near & !same & 0xF;
-            let order = _mm_loadu_si128(PACK_4[keep].as_ptr() as *const __m128i);
+            // Particle indices are below 2³¹ (the list's count is a `u32`
+            // and the grid's below it), so the signed compare is `j > own`.
+            let above = if SPLIT {
+                _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(j, own4))) as usize
+            } else {
+                0xF
+            };
+            let (up, down) = (keep & above, keep & !above);
+            let order = _mm_loadu_si128(PACK_4[up].as_ptr() as *const __m128i);
             let packed = _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(j), order));
             _mm_storeu_si128(slots.as_mut_ptr().add(n) as *mut __m128i, packed);
-            n += keep.count_ones() as usize;
+            n += up.count_ones() as usize;
+            if SPLIT {
+                let order = _mm_loadu_si128(PACK_4[down].as_ptr() as *const __m128i);
+                let packed = _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(j), order));
+                _mm_storeu_si128(lower.as_mut_ptr().add(m) as *mut __m128i, packed);
+                m += down.count_ones() as usize;
+            }
         }
     }
     let rest = fours.remainder();
-    n + append_within(positions, rest, pi, own, r2_max, &mut slots[n..])
+    let image = |d| d;
+    let (a, b) = append_within_image::<SPLIT>(
+        positions,
+        rest,
+        pi,
+        own,
+        r2_max,
+        &mut slots[n..],
+        if SPLIT { &mut lower[m..] } else { &mut [] },
+        image,
+    );
+    (n + a, m + b)
 }
 
 #[cfg(test)]
@@ -202,8 +271,41 @@ mod tests {
                 let mut slots = vec![u32::MAX; len + SLACK];
                 if is_x86_feature_detected!("avx2") {
                     // SAFETY: AVX2 detected; the candidates index `positions`.
-                    let n = unsafe { append_within_avx2(&positions, c, pi, own, r2, &mut slots) };
+                    let (n, _) = unsafe {
+                        append_within_avx2::<false>(&positions, c, pi, own, r2, &mut slots, &mut [])
+                    };
                     assert_eq!(&slots[..n], expected, "candidates {start}..+{len}");
+                    // Split: `j > own` then `j < own`, each in order, from
+                    // the lanes and from the scalar loop alike.
+                    let (up, down): (Vec<u32>, Vec<u32>) = expected.iter().partition(|&&j| j > own);
+                    let mut lower = vec![u32::MAX; len + SLACK];
+                    // SAFETY: as above; `lower` holds the candidates and the slack.
+                    let (a, b) = unsafe {
+                        append_within_avx2::<true>(
+                            &positions, c, pi, own, r2, &mut slots, &mut lower,
+                        )
+                    };
+                    assert_eq!(
+                        (&slots[..a], &lower[..b]),
+                        (&up[..], &down[..]),
+                        "split {start}..+{len}"
+                    );
+                    let (mut s2, mut l2) = (vec![0; len], vec![0; len]);
+                    let (a, b) = append_within_image::<true>(
+                        &positions,
+                        c,
+                        pi,
+                        own,
+                        r2,
+                        &mut s2,
+                        &mut l2,
+                        |d| d,
+                    );
+                    assert_eq!(
+                        (&s2[..a], &l2[..b]),
+                        (&up[..], &down[..]),
+                        "scalar split {start}..+{len}"
+                    );
                 }
             }
         }
