@@ -138,6 +138,23 @@ pub(crate) unsafe fn append_within_avx2<const SPLIT: bool>(
     let r2 = _mm256_set1_pd(r2_max);
     let own4 = _mm_set1_epi32(own as i32);
     let steps = _mm_setr_epi32(0, 1, 2, 3);
+    // The scalar loop for candidates the lanes do not take, appended at
+    // `(n, m)`.
+    let scalar = |cands: &[u32], slots: &mut [u32], lower: &mut [u32], (n, m): (usize, usize)| {
+        let lower = if SPLIT { &mut lower[m..] } else { &mut [] };
+        let image = |d| d;
+        let (a, b) = append_within_image::<SPLIT>(
+            positions,
+            cands,
+            pi,
+            own,
+            r2_max,
+            &mut slots[n..],
+            lower,
+            image,
+        );
+        (n + a, m + b)
+    };
     let (mut n, mut m) = (0, 0);
     let mut fours = candidates.chunks_exact(4);
     for four in &mut fours {
@@ -150,18 +167,7 @@ pub(crate) unsafe fn append_within_avx2<const SPLIT: bool>(
             (j, _mm_movemask_epi8(_mm_cmpeq_epi32(j, run)) == 0xFFFF)
         };
         let Some(run) = positions.get(first..first + 4).filter(|_| consecutive) else {
-            let image = |d| d;
-            let (a, b) = append_within_image::<SPLIT>(
-                positions,
-                four,
-                pi,
-                own,
-                r2_max,
-                &mut slots[n..],
-                if SPLIT { &mut lower[m..] } else { &mut [] },
-                image,
-            );
-            (n, m) = (n + a, m + b);
+            (n, m) = scalar(four, slots, lower, (n, m));
             continue;
         };
         // SAFETY: AVX2 as above; the loads read the four positions of
@@ -198,19 +204,7 @@ pub(crate) unsafe fn append_within_avx2<const SPLIT: bool>(
             }
         }
     }
-    let rest = fours.remainder();
-    let image = |d| d;
-    let (a, b) = append_within_image::<SPLIT>(
-        positions,
-        rest,
-        pi,
-        own,
-        r2_max,
-        &mut slots[n..],
-        if SPLIT { &mut lower[m..] } else { &mut [] },
-        image,
-    );
-    (n + a, m + b)
+    scalar(fours.remainder(), slots, lower, (n, m))
 }
 
 #[cfg(test)]
