@@ -66,6 +66,17 @@ impl NeighbourLanes {
     }
 }
 
+/// The indices of `chunk` (at most `L`), padded to `L` with particle
+/// `own`. A full chunk is copied as one array and a short one lane by lane
+/// (see [`lane_inputs`]).
+#[inline(always)]
+pub(crate) fn padded_indices<const L: usize>(chunk: &[u32], own: u32) -> [u32; L] {
+    match <&[u32; L]>::try_from(chunk) {
+        Ok(full) => *full,
+        Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
+    }
+}
+
 /// The inputs of `chunk`'s neighbours, one a lane, padded with particle
 /// `own`. The index array is padded first, so the gathers have a fixed trip
 /// count.
@@ -78,10 +89,7 @@ impl NeighbourLanes {
 /// pads its chunks the same way.
 #[inline(always)]
 pub(crate) fn lane_inputs<'a, T>(packed: &'a [T], chunk: &[u32], own: u32) -> [&'a T; LANES] {
-    let idx: [u32; LANES] = match <&[u32; LANES]>::try_from(chunk) {
-        Ok(full) => *full,
-        Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
-    };
+    let idx: [u32; LANES] = padded_indices(chunk, own);
     // The list only holds valid indices; clamping lets the compiler drop
     // the eight bounds checks (it changes nothing for a valid index).
     let last = packed.len() - 1;

@@ -122,34 +122,48 @@ unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
     // No closures here: called more than once, a closure stays a function
     // of its own, compiled without AVX2, and every intrinsic in it a call
     // (docs/performance.md, step 20).
-    let (r0, r1, r2, r3) = (
+    let rows = [
         rows[0] as *const PairInput as *const f64,
         rows[1] as *const PairInput as *const f64,
         rows[2] as *const PairInput as *const f64,
         rows[3] as *const PairInput as *const f64,
-    );
-    // SAFETY (all four): the pointers are two `f64` inside a `PairInput`
-    // (fields k and k + 1, k even and at most 6); the caller guarantees AVX2.
-    let (bx, by) = unsafe { F64x4::transpose_pairs([r0, r1, r2, r3]) };
-    let (bvx, bvy) =
-        unsafe { F64x4::transpose_pairs([r0.add(2), r1.add(2), r2.add(2), r3.add(2)]) };
-    let (b_rho, b_mass) =
-        unsafe { F64x4::transpose_pairs([r0.add(4), r1.add(4), r2.add(4), r3.add(4)]) };
-    let (b_p_rho2, b_r_art) =
-        unsafe { F64x4::transpose_pairs([r0.add(6), r1.add(6), r2.add(6), r3.add(6)]) };
-    let b = LaneParticle {
-        x: bx,
-        y: by,
-        vx: bvx,
-        vy: bvy,
-        rho: b_rho,
-        mass: b_mass,
-        p_rho2: b_p_rho2,
-        r_art: b_r_art,
-    };
+    ];
+    // SAFETY: each row is a `PairInput`; the caller guarantees AVX2.
+    let b = unsafe { rows_in_lanes(rows) };
     let (rx, ry) = (own.x - b.x, own.y - b.y);
     let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b.rho);
     pair_terms(visc, own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n)
+}
+
+/// Four [`PairInput`] rows, a field a register: lane `l` holds `rows[l]`.
+/// Values are moved, never rounded.
+///
+/// # Safety
+///
+/// The CPU must have AVX2, and each pointer must point at a `PairInput`.
+#[inline(always)]
+pub(crate) unsafe fn rows_in_lanes(rows: [*const f64; 4]) -> LaneParticle<F64x4> {
+    // `PairInput` is `repr(C)` with eight `f64` in field order: position x
+    // and y, velocity x and y, density, mass, `(p + p_b)/ρ²`, `R`.
+    let [r0, r1, r2, r3] = rows;
+    // SAFETY (all four): each pointer plus 0, 2, 4 or 6 is two `f64` of its
+    // `PairInput`; the caller guarantees AVX2.
+    let (x, y) = unsafe { F64x4::transpose_pairs(rows) };
+    let (vx, vy) = unsafe { F64x4::transpose_pairs([r0.add(2), r1.add(2), r2.add(2), r3.add(2)]) };
+    let (rho, mass) =
+        unsafe { F64x4::transpose_pairs([r0.add(4), r1.add(4), r2.add(4), r3.add(4)]) };
+    let (p_rho2, r_art) =
+        unsafe { F64x4::transpose_pairs([r0.add(6), r1.add(6), r2.add(6), r3.add(6)]) };
+    LaneParticle {
+        x,
+        y,
+        vx,
+        vy,
+        rho,
+        mass,
+        p_rho2,
+        r_art,
+    }
 }
 
 #[cfg(test)]

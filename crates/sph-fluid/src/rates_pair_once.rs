@@ -23,7 +23,7 @@
 //!
 //! [`PairLoop::EachPairOnce`]: crate::PairLoop::EachPairOnce
 
-use crate::neighbour_lanes::PairGeometry;
+use crate::neighbour_lanes::{PairGeometry, padded_indices};
 use crate::pair_terms::{LaneParticle, pair_terms};
 use crate::rates::{FluidRates, PairConstants, PairInput};
 use crate::viscosity::ViscousTerm;
@@ -154,15 +154,6 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32>(
     portable_block::<K, V, N>(&kernel, &visc, c, packed, list, range, rates);
 }
 
-/// The four neighbours of a chunk, padded with `own`.
-#[inline(always)]
-fn chunk_indices(chunk: &[u32], own: u32) -> [u32; LANES] {
-    match <&[u32; LANES]>::try_from(chunk) {
-        Ok(full) => *full,
-        Err(_) => std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(own)),
-    }
-}
-
 /// The artificial-pressure exponent: `N` when known at compile time.
 #[inline(always)]
 fn exponent<const N: u32>(c: &PairConstants) -> u32 {
@@ -186,7 +177,7 @@ fn portable_block<K: Kernel, V: ViscousTerm, const N: u32>(
         let own = LaneParticle::splat(0.0, &packed[i]);
         let mut acc = [[0.0; LANES]; 3];
         for chunk in list.upper(i).chunks(LANES) {
-            let idx = chunk_indices(chunk, i as u32);
+            let idx = padded_indices::<LANES>(chunk, i as u32);
             for (l, &j) in idx.iter().enumerate() {
                 let j = (j as usize).min(last);
                 let b = LaneParticle {
@@ -214,6 +205,7 @@ fn portable_block<K: Kernel, V: ViscousTerm, const N: u32>(
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::*;
+    use crate::rates_avx2::rows_in_lanes;
     use sph_kernels::F64x4;
     use std::arch::x86_64::*;
 
@@ -268,18 +260,17 @@ mod avx2 {
             let neg_mass = -own.mass;
             let mut acc = [zero; 3];
             for chunk in list.upper(i).chunks(LANES) {
-                let idx = chunk_indices(chunk, i as u32);
+                let idx = padded_indices::<LANES>(chunk, i as u32);
                 // Clamped, so the compiler drops the bounds checks (a
                 // valid index is unchanged).
                 let rows: [*const f64; LANES] = std::array::from_fn(|l| {
                     &packed[(idx[l] as usize).min(last)] as *const PairInput as *const f64
                 });
-                // SAFETY: `PairInput` is `repr(C)` with eight `f64` in field
-                // order (position, velocity, density, mass, `(p + p_b)/ρ²`,
-                // `R`), so each pointer plus 0, 2, 4 or 6 is two of them;
-                // the caller guarantees AVX2.
-                let b = unsafe { gather(rows, one) };
-                let b_mass = unsafe { F64x4::transpose_pairs(rows.map(|r| r.add(4))).1 };
+                // SAFETY: each row is a `PairInput`; the caller guarantees
+                // AVX2. The terms are taken with a unit mass.
+                let b = unsafe { rows_in_lanes(rows) };
+                let b_mass = b.mass;
+                let b = LaneParticle { mass: one, ..b };
                 let (rx, ry) = (own.x - b.x, own.y - b.y);
                 let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b.rho);
                 let t = pair_terms(visc, &own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n);
@@ -303,30 +294,6 @@ mod avx2 {
             let sum = |a: [f64; LANES]| a[0] + a[1] + a[2] + a[3];
             dvel[i - first] += DVec2::new(sum(ax), sum(ay));
             drho[i - first] += sum(ar);
-        }
-    }
-
-    /// The neighbours `rows` in lanes, their mass replaced by `one`.
-    ///
-    /// # Safety
-    ///
-    /// The CPU must have AVX2, and each row must be a [`PairInput`].
-    #[inline(always)]
-    unsafe fn gather(rows: [*const f64; LANES], one: F64x4) -> LaneParticle<F64x4> {
-        // SAFETY (all four): as the caller guarantees.
-        let (x, y) = unsafe { F64x4::transpose_pairs(rows) };
-        let (vx, vy) = unsafe { F64x4::transpose_pairs(rows.map(|r| r.add(2))) };
-        let rho = unsafe { F64x4::transpose_pairs(rows.map(|r| r.add(4))).0 };
-        let (p_rho2, r_art) = unsafe { F64x4::transpose_pairs(rows.map(|r| r.add(6))) };
-        LaneParticle {
-            x,
-            y,
-            vx,
-            vy,
-            rho,
-            mass: one,
-            p_rho2,
-            r_art,
         }
     }
 

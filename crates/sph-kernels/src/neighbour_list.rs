@@ -109,20 +109,20 @@ impl NeighbourList {
             .enumerate()
             .for_each(|(b, (chunk, block))| {
                 let first = (b * BLOCK) as u32;
-                match (bbox.is_periodic(), upper_first) {
-                    (true, false) => {
-                        collect_block::<true, false>(grid, positions, first, chunk, r2_max, block)
-                    }
-                    (false, false) => {
-                        collect_block::<false, false>(grid, positions, first, chunk, r2_max, block)
-                    }
-                    (true, true) => {
-                        collect_block::<true, true>(grid, positions, first, chunk, r2_max, block)
-                    }
-                    (false, true) => {
-                        collect_block::<false, true>(grid, positions, first, chunk, r2_max, block)
-                    }
-                }
+                let collect = if upper_first {
+                    collect_either::<true>
+                } else {
+                    collect_either::<false>
+                };
+                collect(
+                    bbox.is_periodic(),
+                    grid,
+                    positions,
+                    first,
+                    chunk,
+                    r2_max,
+                    block,
+                );
             });
         self.span = self.blocks.iter().map(|b| b.span).max().unwrap_or(0);
 
@@ -235,6 +235,23 @@ impl NeighbourList {
     /// CSR neighbour indices.
     pub fn indices(&self) -> &[u32] {
         &self.indices
+    }
+}
+
+/// [`collect_block`] for a box periodic or not.
+fn collect_either<const UPPER_FIRST: bool>(
+    periodic: bool,
+    grid: &CellGrid,
+    positions: &[DVec2],
+    first: u32,
+    chunk: &[DVec2],
+    r2_max: f64,
+    block: &mut BlockList,
+) {
+    if periodic {
+        collect_block::<true, UPPER_FIRST>(grid, positions, first, chunk, r2_max, block)
+    } else {
+        collect_block::<false, UPPER_FIRST>(grid, positions, first, chunk, r2_max, block)
     }
 }
 
