@@ -31,7 +31,21 @@ pub struct FluidRates {
     pub dvel: Vec<DVec2>,
     /// Density rates, kg/(m³ s).
     pub drho: Vec<f64>,
+    /// The rows [`PairLoop::EachPairOnce`] sums in, kept between
+    /// evaluations so that one allocates nothing.
+    ///
+    /// [`PairLoop::EachPairOnce`]: crate::PairLoop::EachPairOnce
+    pub(crate) rows: Vec<RateRow>,
 }
+
+/// One particle's `(du/dt, dv/dt, dρ/dt, 0)`, 32 bytes and aligned to
+/// them, so that [`PairLoop::EachPairOnce`] adds a neighbour's share with
+/// one 256-bit load, add and store.
+///
+/// [`PairLoop::EachPairOnce`]: crate::PairLoop::EachPairOnce
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(32))]
+pub(crate) struct RateRow(pub [f64; 4]);
 
 impl FluidRates {
     /// Resizes to `n` particles (contents unspecified until evaluated).

@@ -1,7 +1,9 @@
 //! Eq. 3 and Eq. 4 with each pair evaluated once ([`PairLoop::EachPairOnce`]):
 //! particle `i` takes its neighbours `j > i` ([`NeighbourList::upper`]),
 //! keeps its own terms in four lanes and adds `j`'s share to `j`'s rates
-//! at once.
+//! at once. The rates are summed in 32-byte rows `(du/dt, dv/dt, dρ/dt,
+//! 0)`, one 256-bit add a share, and copied out as each block's rows are
+//! finished.
 //!
 //! `j`'s share is `i`'s terms with `m_i` for `m_j`: the pressure and
 //! viscous accelerations negated (they are odd in `r_ij` and `u_ij`), the
@@ -25,7 +27,7 @@
 
 use crate::neighbour_lanes::{PairGeometry, padded_indices};
 use crate::pair_terms::{LaneParticle, pair_terms};
-use crate::rates::{FluidRates, PairConstants, PairInput};
+use crate::rates::{FluidRates, PairConstants, PairInput, RateRow};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use multiversion::multiversion;
@@ -78,21 +80,29 @@ pub(crate) fn pair_once_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     rates: &mut FluidRates,
 ) {
     debug_assert!(list.is_upper_first() && blocks.size * (blocks.colours - 1) >= list.span());
-    let FluidRates { dvel, drho } = rates;
-    in_blocks(c, packed.len(), blocks, dvel, drho, |range, rates| {
+    let FluidRates { dvel, drho, rows } = rates;
+    rows.resize(packed.len(), RateRow::default());
+    in_blocks(c, packed.len(), blocks, rows, dvel, drho, |range, rates| {
         rates_of_block::<K, V, N>(kernel, visc, c, packed, list, range, rates)
     });
 }
 
 /// The blocks of `blocks`, a colour at a time (blocks `0, colours, 2
 /// colours, …` at once, then `1, colours + 1, …`), each given to `rates_of`
-/// with the window of the rates it may write: itself and the next
+/// with the window of the rows it may add to: itself and the next
 /// `colours − 1` blocks. The first colour's blocks first set their windows
 /// to gravity and zero, which covers every particle.
+///
+/// A block's rows are final once the `colours` blocks that write them
+/// (itself and the `colours − 1` before it) are done: the first
+/// `colours − 1` blocks' in their own colour, every other one's in the
+/// last colour. Each is copied into `dvel` and `drho` there, by the block
+/// that finished it, while its rows are in cache.
 fn in_blocks(
     c: &PairConstants,
     n: usize,
     blocks: Blocks,
+    rows: &mut [RateRow],
     dvel: &mut [DVec2],
     drho: &mut [f64],
     rates_of: impl Fn(std::ops::Range<usize>, Window<'_>) + Sync,
@@ -102,33 +112,50 @@ fn in_blocks(
         colours,
     } = blocks;
     let window = colours * block;
-    let run = |first: usize, dvel: &mut [DVec2], drho: &mut [f64], init: bool| {
-        if init {
-            dvel.fill(c.gravity);
-            drho.fill(0.0);
-        }
-        let last = (first + block).min(n);
-        rates_of(first..last, Window { first, dvel, drho });
-    };
+    let start_row = RateRow([c.gravity.x, c.gravity.y, 0.0, 0.0]);
     // Colour `c`: the blocks `c`, `c + colours`, …, each with its window.
     for colour in 0..colours {
         let start = colour * block;
         if start >= n {
             break;
         }
-        dvel[start..]
+        let last_colour = colour + 1 == colours;
+        rows[start..]
             .par_chunks_mut(window)
+            .zip(dvel[start..].par_chunks_mut(window))
             .zip(drho[start..].par_chunks_mut(window))
             .enumerate()
-            .for_each(|(k, (dv, dr))| run(start + k * window, dv, dr, colour == 0));
+            .for_each(|(k, ((rows, dvel), drho))| {
+                if colour == 0 {
+                    rows.fill(start_row);
+                }
+                let first = start + k * window;
+                let last = (first + block).min(n);
+                rates_of(first..last, Window { first, rows });
+                let done = if last_colour {
+                    rows.len()
+                } else if k == 0 {
+                    last - first
+                } else {
+                    0
+                };
+                finish(&rows[..done], &mut dvel[..done], &mut drho[..done]);
+            });
     }
 }
 
-/// The rates of particles `first..`, the range one block may write.
+/// The rates of finished `rows` into `dvel` and `drho`.
+fn finish(rows: &[RateRow], dvel: &mut [DVec2], drho: &mut [f64]) {
+    for (RateRow([x, y, d, _]), (v, r)) in rows.iter().zip(dvel.iter_mut().zip(drho)) {
+        *v = DVec2::new(*x, *y);
+        *r = *d;
+    }
+}
+
+/// The rows of particles `first..`, the range one block may add to.
 struct Window<'a> {
     first: usize,
-    dvel: &'a mut [DVec2],
-    drho: &'a mut [f64],
+    rows: &'a mut [RateRow],
 }
 
 /// The particles `range` of one block, into `rates`.
@@ -170,7 +197,7 @@ fn portable_block<K: Kernel, V: ViscousTerm, const N: u32>(
     range: std::ops::Range<usize>,
     rates: Window<'_>,
 ) {
-    let Window { first, dvel, drho } = rates;
+    let Window { first, rows } = rates;
     let n = exponent::<N>(c);
     let last = packed.len() - 1;
     for i in range {
@@ -191,14 +218,17 @@ fn portable_block<K: Kernel, V: ViscousTerm, const N: u32>(
                 for q in 0..3 {
                     acc[q][l] += t[q] * m_j;
                 }
-                let k = j - first;
-                dvel[k] += DVec2::new(t[0] * -own.mass, t[1] * -own.mass);
-                drho[k] += t[2] * own.mass;
+                let row = &mut rows[j - first].0;
+                row[0] += t[0] * -own.mass;
+                row[1] += t[1] * -own.mass;
+                row[2] += t[2] * own.mass;
             }
         }
         let sum = |a: [f64; LANES]| a[0] + a[1] + a[2] + a[3];
-        dvel[i - first] += DVec2::new(sum(acc[0]), sum(acc[1]));
-        drho[i - first] += sum(acc[2]);
+        let row = &mut rows[i - first].0;
+        row[0] += sum(acc[0]);
+        row[1] += sum(acc[1]);
+        row[2] += sum(acc[2]);
     }
 }
 
@@ -248,7 +278,7 @@ mod avx2 {
         range: std::ops::Range<usize>,
         rates: Window<'_>,
     ) {
-        let Window { first, dvel, drho } = rates;
+        let Window { first, rows } = rates;
         let n = exponent::<N>(c);
         let last = packed.len() - 1;
         // SAFETY (these three): the caller guarantees AVX2.
@@ -263,12 +293,12 @@ mod avx2 {
                 let idx = padded_indices::<LANES>(chunk, i as u32);
                 // Clamped, so the compiler drops the bounds checks (a
                 // valid index is unchanged).
-                let rows: [*const f64; LANES] = std::array::from_fn(|l| {
+                let inputs: [*const f64; LANES] = std::array::from_fn(|l| {
                     &packed[(idx[l] as usize).min(last)] as *const PairInput as *const f64
                 });
-                // SAFETY: each row is a `PairInput`; the caller guarantees
-                // AVX2. The terms are taken with a unit mass.
-                let b = unsafe { rows_in_lanes(rows) };
+                // SAFETY: each pointer is a `PairInput`; the caller
+                // guarantees AVX2. The terms are taken with a unit mass.
+                let b = unsafe { rows_in_lanes(inputs) };
                 let b_mass = b.mass;
                 let b = LaneParticle { mass: one, ..b };
                 let (rx, ry) = (own.x - b.x, own.y - b.y);
@@ -283,8 +313,7 @@ mod avx2 {
                 // indices against the window.
                 unsafe {
                     scatter(
-                        dvel,
-                        drho,
+                        rows,
                         idx.map(|j| j as usize - first),
                         [t[0] * neg_mass, t[1] * neg_mass, t[2] * own.mass],
                     )
@@ -292,40 +321,42 @@ mod avx2 {
             }
             let (ax, ay, ar) = (acc[0].to_array(), acc[1].to_array(), acc[2].to_array());
             let sum = |a: [f64; LANES]| a[0] + a[1] + a[2] + a[3];
-            dvel[i - first] += DVec2::new(sum(ax), sum(ay));
-            drho[i - first] += sum(ar);
+            let row = &mut rows[i - first].0;
+            row[0] += sum(ax);
+            row[1] += sum(ay);
+            row[2] += sum(ar);
         }
     }
 
-    /// `dvel[k_l] += (x_l, y_l)` and `drho[k_l] += d_l` for the four lanes
-    /// `l` in order, `[x, y, d] = terms`; the velocity pairs as 128-bit adds.
+    /// `rows[k_l] += (x_l, y_l, d_l, 0)` for the four lanes `l` in order,
+    /// `[x, y, d] = terms`: a 4×4 transpose, then one 256-bit add a lane.
     ///
     /// # Safety
     ///
     /// The CPU must have AVX2.
     #[inline(always)]
-    unsafe fn scatter(dvel: &mut [DVec2], drho: &mut [f64], k: [usize; LANES], terms: [F64x4; 3]) {
-        let (x, y) = (terms[0].into_register(), terms[1].into_register());
-        let d = terms[2].to_array();
+    unsafe fn scatter(rows: &mut [RateRow], k: [usize; LANES], terms: [F64x4; 3]) {
+        let [x, y, d] = terms.map(F64x4::into_register);
         // SAFETY: the caller guarantees AVX2.
-        let xy = unsafe {
-            // [x0, y0, x2, y2] and [x1, y1, x3, y3].
-            let even = _mm256_unpacklo_pd(x, y);
-            let odd = _mm256_unpackhi_pd(x, y);
+        let lanes = unsafe {
+            let zero = _mm256_setzero_pd();
+            // [x0, y0, x2, y2], [x1, y1, x3, y3], [d0, 0, d2, 0], [d1, 0, d3, 0].
+            let xy_even = _mm256_unpacklo_pd(x, y);
+            let xy_odd = _mm256_unpackhi_pd(x, y);
+            let d_even = _mm256_unpacklo_pd(d, zero);
+            let d_odd = _mm256_unpackhi_pd(d, zero);
             [
-                _mm256_castpd256_pd128(even),
-                _mm256_castpd256_pd128(odd),
-                _mm256_extractf128_pd::<1>(even),
-                _mm256_extractf128_pd::<1>(odd),
+                _mm256_permute2f128_pd::<0x20>(xy_even, d_even),
+                _mm256_permute2f128_pd::<0x20>(xy_odd, d_odd),
+                _mm256_permute2f128_pd::<0x31>(xy_even, d_even),
+                _mm256_permute2f128_pd::<0x31>(xy_odd, d_odd),
             ]
         };
         for l in 0..LANES {
-            let v = &mut dvel[k[l]];
-            let p = v as *mut DVec2 as *mut f64;
-            // SAFETY: `p` points at the two `f64` of a `DVec2` (`repr(C)`),
-            // borrowed mutably here; the caller guarantees AVX2.
-            unsafe { _mm_storeu_pd(p, _mm_add_pd(_mm_loadu_pd(p), xy[l])) };
-            drho[k[l]] += d[l];
+            let p = rows[k[l]].0.as_mut_ptr();
+            // SAFETY: `p` points at a `RateRow`, four `f64` aligned to 32
+            // bytes, borrowed mutably here; the caller guarantees AVX2.
+            unsafe { _mm256_store_pd(p, _mm256_add_pd(_mm256_load_pd(p), lanes[l])) };
         }
     }
 }
@@ -433,12 +464,17 @@ mod tests {
     /// a thirtieth of it.
     #[test]
     fn each_pair_once_gives_the_gathers_rates() {
-        for gather in variants() {
+        // 12 and 11 blocks of 256: the last block is odd, then even, and
+        // so finished by its own colour's window or by the one before it.
+        for (gather, ny) in variants()
+            .into_iter()
+            .flat_map(|s| [(s.clone(), 48), (s, 44)])
+        {
             let once = FluidSettings {
                 pair_loop: PairLoop::EachPairOnce,
                 ..gather.clone()
             };
-            let scene = scene(&gather, 64, 48);
+            let scene = scene(&gather, 64, ny);
             assert!(block_size(scene.2.list().span(), scene.0.len()).is_some());
             let (want, got) = (rates(&gather, &scene), rates(&once, &scene));
             let a_max = want.dvel.iter().map(|a| a.length()).fold(0.0, f64::max);
@@ -521,22 +557,23 @@ mod tests {
         let block = block_size(cache.list().span(), n).unwrap();
         let c = crate::rates::pair_constants(settings, &kernel);
         let (mut dvel, mut drho) = (vec![DVec2::ZERO; n], vec![0.0; n]);
+        let mut rows = vec![RateRow::default(); n];
         let (packed, list) = (&pressure.packed, cache.list());
         match settings.viscosity {
             Viscosity::LoShao { eta_over_h } => {
                 let visc = crate::viscosity::LoShao::new(settings.nu, eta_over_h, h);
-                in_blocks(&c, n, block, &mut dvel, &mut drho, |range, w| {
+                in_blocks(&c, n, block, &mut rows, &mut dvel, &mut drho, |range, w| {
                     portable_block::<_, _, 0>(&kernel, &visc, &c, packed, list, range, w)
                 });
             }
             Viscosity::Artificial { alpha } => {
                 let visc = crate::viscosity::ArtificialViscosity::new(alpha, settings.c0, h);
-                in_blocks(&c, n, block, &mut dvel, &mut drho, |range, w| {
+                in_blocks(&c, n, block, &mut rows, &mut dvel, &mut drho, |range, w| {
                     portable_block::<_, _, 0>(&kernel, &visc, &c, packed, list, range, w)
                 });
             }
         }
-        FluidRates { dvel, drho }
+        FluidRates { dvel, drho, rows }
     }
 
     /// The portable loop gives the AVX2 loop's bits (skipped on a CPU
