@@ -386,6 +386,12 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
         stop,
     };
     let summary = in_pool(args.threads, || run::run_case(&case, &opts))?;
+    if summary.density_floor_hits > 0 {
+        eprintln!(
+            "note: the density floor (fluid.density_floor) held {} particle-steps; see summary.json",
+            summary.density_floor_hits
+        );
+    }
     if summary.exit_state == "interrupted" {
         eprintln!(
             "interrupted at t = {:.4} s; a final snapshot is written. Continue with: sph-cli run --resume {}",

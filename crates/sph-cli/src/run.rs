@@ -132,6 +132,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
             * nf as f64
             / wall.max(1e-9),
         neighbour_builds: earlier.neighbour_builds + run.solver.neighbour_builds(),
+        density_floor_hits: earlier.density_floor_hits + run.solver.density_floor_hits(),
         timed_steps: Some(timed_steps),
         invocations: earlier.invocations + 1,
         phase_seconds: earlier.phases_with(run.solver.phase_times()),

@@ -164,6 +164,20 @@ fn pressure_walls_need_rows_to_fill_the_kernel_and_no_dynamics() {
 }
 
 #[test]
+fn a_density_floor_outside_zero_to_one_is_rejected() {
+    for bad in ["0.0", "1.0", "-0.5", "NaN"] {
+        let text = GOOD.replace("c0: 20.0", &format!("c0: 20.0, density_floor: Some({bad})"));
+        let e = error_of(&text);
+        assert!(
+            e.contains("bad.ron:4:") && e.contains("field `fluid.density_floor`"),
+            "{bad}: {e}"
+        );
+    }
+    let good = GOOD.replace("c0: 20.0", "c0: 20.0, density_floor: Some(0.7)");
+    parse_case(&good, Path::new("good.ron")).unwrap();
+}
+
+#[test]
 fn nan_is_rejected() {
     let e = error_of(&GOOD.replace("c0: 20.0", "c0: NaN"));
     assert!(

@@ -42,8 +42,9 @@ pub enum FluidError {
 
     /// A particle's state became NaN or infinite.
     #[error(
-        "step {step}, t = {time:.6} s: particle {id} has a non-finite {field} \
-         (position ({x}, {y}) m); the run has blown up, try a smaller time step or a larger c0",
+        "step {step}, t = {time:.6} s: particle {id} has a {field} \
+         (position ({x}, {y}) m); the run has blown up, try a smaller time step, a larger c0 \
+         or, for a droplet torn off the flow, a density floor (fluid.density_floor, docs/fluid.md)",
         x = position.x, y = position.y
     )]
     NonFinite {
@@ -53,7 +54,8 @@ pub enum FluidError {
         time: f64,
         /// Stable particle id.
         id: u32,
-        /// Which field: position, velocity or density.
+        /// What is wrong: a non-finite position, velocity or density, or a
+        /// non-positive density.
         field: &'static str,
         /// Its position (possibly non-finite itself).
         position: DVec2,

@@ -143,7 +143,12 @@ impl Solver {
         sums: Sums,
     ) {
         let bbox = *self.neighbours.bbox();
-        let step = Advance { w, a, sums };
+        let step = Advance {
+            w,
+            a,
+            sums,
+            rho_min: self.settings.min_density(),
+        };
         let p = &mut self.particles;
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
         let reference = self.neighbours.reference();
@@ -199,10 +204,11 @@ impl Solver {
     /// in [`Solver::accumulate_and_advance`].
     fn accumulate_and_finish(&mut self, b: &mut StepBuffers, w: f64, c: f64) {
         let bbox = *self.neighbours.bbox();
+        let rho_min = self.settings.min_density();
         let p = &mut self.particles;
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
         stage_update::chunks(state, start)
-            .for_each(|(s, k)| stage_update::finish(&bbox, w, c, s, k));
+            .for_each(|(s, k)| stage_update::finish(&bbox, (w, c), rho_min, s, k));
         std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         self.prepared = None;
         b.accumulate_ode(w, Sums::Add);

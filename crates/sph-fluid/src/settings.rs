@@ -58,6 +58,16 @@ pub struct FluidSettings {
     /// evaluates each pair from both sides, `EachPairOnce` once, its terms
     /// given to both particles (docs/performance.md, step 22).
     pub pair_loop: PairLoop,
+    /// The lowest density the integrators' stage updates give a particle,
+    /// as a fraction of `ρ0` (not the paper's; `None`, no floor, by
+    /// default). Eq. 3 has no lower bound: a small droplet torn from the
+    /// flow can thin without limit while the Tait pressure holds it at
+    /// `−B`, and the `p/ρ²` of Eq. 4 then grows until the run blows up
+    /// (docs/validation.md, "Walls and bodies"). Weakly compressible water
+    /// stays within a few percent of `ρ0`, so a floor such as 0.7 acts only
+    /// on such droplets; where it never acts, the results are the same bits
+    /// as without it.
+    pub density_floor: Option<f64>,
 }
 
 impl Default for FluidSettings {
@@ -81,6 +91,7 @@ impl Default for FluidSettings {
             neighbour_skin_over_h: 0.2,
             pair_precision: PairPrecision::F64,
             pair_loop: PairLoop::Gather,
+            density_floor: None,
         }
     }
 }
@@ -94,6 +105,13 @@ impl FluidSettings {
     /// The Tait stiffness `B = c0² ρ0 / γ` (Eq. 9).
     pub fn tait_b(&self) -> f64 {
         self.c0 * self.c0 * self.rho0 / self.gamma
+    }
+
+    /// The density floor in kg/m³ ([`FluidSettings::density_floor`] times
+    /// `ρ0`), or −∞ without one.
+    pub fn min_density(&self) -> f64 {
+        self.density_floor
+            .map_or(f64::NEG_INFINITY, |f| f * self.rho0)
     }
 
     /// The mass of a fluid particle on a square lattice of spacing `dx`.
@@ -140,6 +158,14 @@ impl FluidSettings {
                     "must be finite and non-negative, got {}",
                     self.neighbour_skin_over_h
                 ),
+            ));
+        }
+        if let Some(f) = self.density_floor
+            && !(f.is_finite() && f > 0.0 && f < 1.0)
+        {
+            return Err((
+                "density_floor",
+                format!("must be a fraction of rho0 between 0 and 1, got {f}"),
             ));
         }
         self.viscosity.validate()?;

@@ -59,6 +59,9 @@ pub struct Solver {
     unwrapped: bool,
     /// Wall time by phase so far.
     pub(crate) phases: PhaseTimes,
+    /// Particles found at the density floor at the end of a step, summed
+    /// over the steps ([`FluidSettings::density_floor`]).
+    floor_hits: u64,
 }
 
 impl Solver {
@@ -101,6 +104,7 @@ impl Solver {
             prepared: None,
             unwrapped: false,
             phases: PhaseTimes::default(),
+            floor_hits: 0,
         })
     }
 
@@ -337,28 +341,54 @@ impl Solver {
 
     /// Fails on the lowest-indexed particle with a non-finite state or
     /// outside the box along a bounded axis.
-    fn check_state(&self) -> Result<(), FluidError> {
+    ///
+    /// With a density floor the same pass counts the particles at it into
+    /// [`Solver::density_floor_hits`].
+    fn check_state(&mut self) -> Result<(), FluidError> {
         let p = &self.particles;
         let bbox = *self.neighbours.bbox();
         let inside = |x: DVec2| {
             (bbox.periodic_x || (bbox.min.x..=bbox.max.x).contains(&x.x))
                 && (bbox.periodic_y || (bbox.min.y..=bbox.max.y).contains(&x.y))
         };
-        let bad = (0..p.len()).into_par_iter().position_first(|i| {
+        let is_bad = |i: usize| {
             !(p.pos[i].is_finite()
                 && p.vel[i].is_finite()
                 && p.rho[i].is_finite()
                 && p.rho[i] > 0.0
                 && inside(p.pos[i]))
-        });
+        };
+        let bad = if self.settings.density_floor.is_some() {
+            let floor = self.settings.min_density();
+            let (bad, hits) = (0..p.len())
+                .into_par_iter()
+                .map(|i| (is_bad(i).then_some(i), u64::from(p.rho[i] == floor)))
+                .reduce(
+                    || (None, 0),
+                    |(a, m), (b, n)| {
+                        let first = match (a, b) {
+                            (Some(a), Some(b)) => Some(a.min(b)),
+                            (a, b) => a.or(b),
+                        };
+                        (first, m + n)
+                    },
+                );
+            self.floor_hits += hits;
+            bad
+        } else {
+            (0..p.len()).into_par_iter().position_first(is_bad)
+        };
+        let p = &self.particles;
         let Some(i) = bad else { return Ok(()) };
         let (step, time, id, position) = (self.clock.step, self.clock.time, p.id[i], p.pos[i]);
         let field = if !position.is_finite() {
-            "position"
+            "non-finite position"
         } else if !p.vel[i].is_finite() {
-            "velocity"
-        } else if !(p.rho[i].is_finite() && p.rho[i] > 0.0) {
-            "density"
+            "non-finite velocity"
+        } else if !p.rho[i].is_finite() {
+            "non-finite density"
+        } else if p.rho[i] <= 0.0 {
+            "non-positive density"
         } else {
             return Err(FluidError::LeftDomain {
                 step,
@@ -391,7 +421,7 @@ impl Solver {
                 step,
                 time,
                 id: self.particles.id[index],
-                field: "position",
+                field: "non-finite position",
                 position,
             },
             other => FluidError::Neighbour(other),
@@ -476,6 +506,13 @@ impl Solver {
     /// How many times the neighbour list was built.
     pub fn neighbour_builds(&self) -> u64 {
         self.neighbours.builds()
+    }
+
+    /// Particles at the density floor at the end of a step, summed over the
+    /// steps since the solver was made: zero where the floor never acted
+    /// (and always without one, [`FluidSettings::density_floor`]).
+    pub fn density_floor_hits(&self) -> u64 {
+        self.floor_hits
     }
 
     /// Wall time by phase since the solver was made.

@@ -50,6 +50,18 @@ pub(crate) struct Advance {
     pub a: f64,
     /// What becomes of the running sums of the stage derivatives.
     pub sums: Sums,
+    /// The density floor, kg/m³ ([`FluidSettings::min_density`]; −∞ for
+    /// none).
+    ///
+    /// [`FluidSettings::min_density`]: crate::FluidSettings::min_density
+    pub rho_min: f64,
+}
+
+/// `rho`, or `rho_min` where it is lower ([`crate::FluidSettings::density_floor`]).
+/// A NaN stays NaN, so that the step's check still reports it.
+#[inline(always)]
+fn floored(rho: f64, rho_min: f64) -> f64 {
+    if rho < rho_min { rho_min } else { rho }
 }
 
 /// The running sums `Σ` of the weighted stage derivatives in an update.
@@ -160,7 +172,7 @@ fn advance_chunk<const PERIODIC: bool, const SUMS: bool, const FIRST: bool, F: E
     let sum_rho = &mut s.sum_rho[..n];
     let (pos0, vel0, rho0) = (&k.pos0[..n], &k.vel0[..n], &k.rho0[..n]);
     let (dvel, drho) = (&k.dvel[..n], &k.drho[..n]);
-    let Advance { w, a, .. } = step;
+    let Advance { w, a, rho_min, .. } = step;
     for i in 0..n {
         let k_pos = vel[i];
         if SUMS && FIRST {
@@ -175,18 +187,24 @@ fn advance_chunk<const PERIODIC: bool, const SUMS: bool, const FIRST: bool, F: E
         let x = pos0[i] + a * k_pos;
         pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
         vel[i] = vel0[i] + a * dvel[i];
-        rho[i] = rho0[i] + a * drho[i];
+        rho[i] = floored(rho0[i] + a * drho[i], rho_min);
         then.visit(i, pos[i], vel[i], rho[i]);
     }
 }
 
 /// After the last stage, for one chunk: `Σ ← Σ + w k` and the step's end,
-/// `y ← y0 + c Σ` (`c = dt/6`).
-pub(crate) fn finish(bbox: &GridBox, w: f64, c: f64, s: StateArrays<'_>, k: StartArrays<'_>) {
+/// `y ← y0 + c Σ` (`c = dt/6`), the density no lower than `rho_min`.
+pub(crate) fn finish(
+    bbox: &GridBox,
+    (w, c): (f64, f64),
+    rho_min: f64,
+    s: StateArrays<'_>,
+    k: StartArrays<'_>,
+) {
     if bbox.is_periodic() {
-        finish_chunk::<true>(bbox, w, c, s, k);
+        finish_chunk::<true>(bbox, w, c, rho_min, s, k);
     } else {
-        finish_chunk::<false>(bbox, w, c, s, k);
+        finish_chunk::<false>(bbox, w, c, rho_min, s, k);
     }
 }
 
@@ -195,6 +213,7 @@ fn finish_chunk<const PERIODIC: bool>(
     bbox: &GridBox,
     w: f64,
     c: f64,
+    rho_min: f64,
     s: StateArrays<'_>,
     k: StartArrays<'_>,
 ) {
@@ -211,18 +230,25 @@ fn finish_chunk<const PERIODIC: bool>(
         let x = pos0[i] + c * sum_pos[i];
         pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
         vel[i] = vel0[i] + c * sum_vel[i];
-        rho[i] = rho0[i] + c * sum_rho[i];
+        rho[i] = floored(rho0[i] + c * sum_rho[i], rho_min);
     }
 }
 
 /// The symplectic step's end for one chunk, from the midpoint rates `k`:
 /// `v ← v0 + dt a`, `r ← r0 + dt/2 (v0 + v)`, `ρ ← ρ0 + dt dρ/dt`
-/// (position Verlet's corrector; the running sums are not used).
-pub(crate) fn finish_symplectic(bbox: &GridBox, dt: f64, s: StateArrays<'_>, k: StartArrays<'_>) {
+/// (position Verlet's corrector; the running sums are not used), the
+/// density no lower than `rho_min`.
+pub(crate) fn finish_symplectic(
+    bbox: &GridBox,
+    dt: f64,
+    rho_min: f64,
+    s: StateArrays<'_>,
+    k: StartArrays<'_>,
+) {
     if bbox.is_periodic() {
-        finish_symplectic_chunk::<true>(bbox, dt, s, k);
+        finish_symplectic_chunk::<true>(bbox, dt, rho_min, s, k);
     } else {
-        finish_symplectic_chunk::<false>(bbox, dt, s, k);
+        finish_symplectic_chunk::<false>(bbox, dt, rho_min, s, k);
     }
 }
 
@@ -230,6 +256,7 @@ pub(crate) fn finish_symplectic(bbox: &GridBox, dt: f64, s: StateArrays<'_>, k: 
 fn finish_symplectic_chunk<const PERIODIC: bool>(
     bbox: &GridBox,
     dt: f64,
+    rho_min: f64,
     s: StateArrays<'_>,
     k: StartArrays<'_>,
 ) {
@@ -243,6 +270,79 @@ fn finish_symplectic_chunk<const PERIODIC: bool>(
         let x = pos0[i] + half * (vel0[i] + v);
         pos[i] = if PERIODIC { bbox.wrap(x) } else { x };
         vel[i] = v;
-        rho[i] = rho0[i] + dt * drho[i];
+        rho[i] = floored(rho0[i] + dt * drho[i], rho_min);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Four particles' densities after one update of each kind, with
+    /// `y ← y0 + 1e-3 k` in all three: 1000 − 1, 800 − 1000 (below any
+    /// floor over −200), 1000 + 1, and a NaN.
+    fn updated(update: impl Fn(&GridBox, StateArrays<'_>, StartArrays<'_>)) -> Vec<f64> {
+        let bbox = GridBox::new(DVec2::splat(-1.0), DVec2::splat(1.0));
+        let n = 4;
+        let (mut pos, mut vel, mut rho) =
+            (vec![DVec2::ZERO; n], vec![DVec2::ZERO; n], vec![0.0; n]);
+        let (mut sum_pos, mut sum_vel, mut sum_rho) =
+            (vec![DVec2::ZERO; n], vec![DVec2::ZERO; n], vec![0.0; n]);
+        let zeros = vec![DVec2::ZERO; n];
+        let rho0 = [1000.0, 800.0, 1000.0, f64::NAN];
+        let drho = [-1.0e3, -1.0e6, 1.0e3, 0.0];
+        let s = StateArrays {
+            pos: &mut pos,
+            vel: &mut vel,
+            rho: &mut rho,
+            sum_pos: &mut sum_pos,
+            sum_vel: &mut sum_vel,
+            sum_rho: &mut sum_rho,
+        };
+        let k = StartArrays {
+            pos0: &zeros,
+            vel0: &zeros,
+            rho0: &rho0,
+            dvel: &zeros,
+            drho: &drho,
+        };
+        update(&bbox, s, k);
+        rho
+    }
+
+    /// [`crate::FluidSettings::density_floor`]: in each of the three
+    /// updates a density driven below the floor stops at it, the others
+    /// are the same bits as without a floor, and a NaN stays NaN (so the
+    /// step still reports it).
+    #[test]
+    fn the_density_floor_holds_in_every_update() {
+        let (a, floor) = (1e-3, 700.0);
+        let free = [1000.0 + a * -1.0e3, 800.0 + a * -1.0e6, 1000.0 + a * 1.0e3];
+        type Update = fn(&GridBox, f64, StateArrays<'_>, StartArrays<'_>);
+        let updates: [(&str, Update); 3] = [
+            ("advance", |b, m, s, k| {
+                let step = Advance {
+                    w: 1.0,
+                    a: 1e-3,
+                    sums: Sums::Set,
+                    rho_min: m,
+                };
+                advance(b, step, s, k)
+            }),
+            ("finish", |b, m, s, k| finish(b, (1.0, 1e-3), m, s, k)),
+            ("finish_symplectic", |b, m, s, k| {
+                finish_symplectic(b, 1e-3, m, s, k)
+            }),
+        ];
+        for (name, update) in updates {
+            let without = updated(|b, s, k| update(b, f64::NEG_INFINITY, s, k));
+            assert_eq!(without[..3], free, "{name} without a floor");
+            let with = updated(|b, s, k| update(b, floor, s, k));
+            assert_eq!(with[..3], [free[0], floor, free[2]], "{name} with a floor");
+            assert!(
+                with[3].is_nan() && without[3].is_nan(),
+                "{name}: a NaN must stay NaN"
+            );
+        }
     }
 }

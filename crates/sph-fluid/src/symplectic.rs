@@ -70,10 +70,11 @@ impl Solver {
     /// accelerations become `previous_accel`, as after an RK4 stage.
     fn finish_symplectic(&mut self, b: &mut StepBuffers, dt: f64) {
         let bbox = *self.neighbours.bbox();
+        let rho_min = self.settings.min_density();
         let p = &mut self.particles;
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
         stage_update::chunks(state, start)
-            .for_each(|(s, k)| stage_update::finish_symplectic(&bbox, dt, s, k));
+            .for_each(|(s, k)| stage_update::finish_symplectic(&bbox, dt, rho_min, s, k));
         std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         self.prepared = None;
     }

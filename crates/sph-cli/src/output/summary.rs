@@ -36,6 +36,11 @@ pub struct Summary {
     /// skin; moving water rebuilds more often than water at rest).
     #[serde(default)]
     pub neighbour_builds: u64,
+    /// Particles found at the density floor at the end of a step, summed
+    /// over the steps and like [`Summary::wall_seconds`]: 0 where the floor
+    /// never acted, and always without one (`fluid.density_floor`).
+    #[serde(default)]
+    pub density_floor_hits: u64,
     /// Steps taken within [`Summary::wall_seconds`]: [`Summary::steps`] for
     /// a run in one go; steps redone after a resume count again. Absent
     /// from older files, where it was `steps`.
@@ -88,13 +93,14 @@ impl Summary {
     }
 
     /// What an earlier invocation of a resumed run adds to this one's
-    /// totals: its wall seconds, timed steps, neighbour builds and
-    /// invocations.
+    /// totals: its wall seconds, timed steps, neighbour builds, density
+    /// floor hits and invocations.
     pub fn earlier_totals(&self) -> EarlierTotals {
         EarlierTotals {
             wall_seconds: self.wall_seconds,
             timed_steps: self.timed_steps.unwrap_or(self.steps),
             neighbour_builds: self.neighbour_builds,
+            density_floor_hits: self.density_floor_hits,
             invocations: self.invocations,
             phase_seconds: self.phase_seconds,
         }
@@ -111,6 +117,8 @@ pub struct EarlierTotals {
     pub timed_steps: u64,
     /// Neighbour-list builds.
     pub neighbour_builds: u64,
+    /// Particles at the density floor at the end of a step.
+    pub density_floor_hits: u64,
     /// Invocations.
     pub invocations: u32,
     /// Wall seconds by phase, when the earlier summary had them.
