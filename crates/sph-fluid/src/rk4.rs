@@ -208,7 +208,7 @@ impl Solver {
         let p = &mut self.particles;
         let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
         stage_update::chunks(state, start)
-            .for_each(|(s, k)| stage_update::finish(&bbox, (w, c), rho_min, s, k));
+            .for_each(|(s, k)| stage_update::finish(&bbox, w, c, rho_min, s, k));
         std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
         self.prepared = None;
         b.accumulate_ode(w, Sums::Add);

@@ -342,7 +342,7 @@ impl Solver {
     /// Fails on the lowest-indexed particle with a non-finite state or
     /// outside the box along a bounded axis.
     ///
-    /// With a density floor the same pass counts the particles at it into
+    /// The same pass counts the particles at the density floor into
     /// [`Solver::density_floor_hits`].
     fn check_state(&mut self) -> Result<(), FluidError> {
         let p = &self.particles;
@@ -358,26 +358,17 @@ impl Solver {
                 && p.rho[i] > 0.0
                 && inside(p.pos[i]))
         };
-        let bad = if self.settings.density_floor.is_some() {
-            let floor = self.settings.min_density();
-            let (bad, hits) = (0..p.len())
-                .into_par_iter()
-                .map(|i| (is_bad(i).then_some(i), u64::from(p.rho[i] == floor)))
-                .reduce(
-                    || (None, 0),
-                    |(a, m), (b, n)| {
-                        let first = match (a, b) {
-                            (Some(a), Some(b)) => Some(a.min(b)),
-                            (a, b) => a.or(b),
-                        };
-                        (first, m + n)
-                    },
-                );
-            self.floor_hits += hits;
-            bad
-        } else {
-            (0..p.len()).into_par_iter().position_first(is_bad)
-        };
+        // Without a floor, `floor` is −∞, which no good density equals.
+        let floor = self.settings.min_density();
+        let (first_bad, hits) = (0..p.len())
+            .into_par_iter()
+            .map(|i| match is_bad(i) {
+                true => (i, 0),
+                false => (usize::MAX, u64::from(p.rho[i] == floor)),
+            })
+            .reduce(|| (usize::MAX, 0), |(a, m), (b, n)| (a.min(b), m + n));
+        self.floor_hits += hits;
+        let bad = (first_bad != usize::MAX).then_some(first_bad);
         let p = &self.particles;
         let Some(i) = bad else { return Ok(()) };
         let (step, time, id, position) = (self.clock.step, self.clock.time, p.id[i], p.pos[i]);

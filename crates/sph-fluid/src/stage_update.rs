@@ -196,7 +196,8 @@ fn advance_chunk<const PERIODIC: bool, const SUMS: bool, const FIRST: bool, F: E
 /// `y ← y0 + c Σ` (`c = dt/6`), the density no lower than `rho_min`.
 pub(crate) fn finish(
     bbox: &GridBox,
-    (w, c): (f64, f64),
+    w: f64,
+    c: f64,
     rho_min: f64,
     s: StateArrays<'_>,
     k: StartArrays<'_>,
@@ -329,7 +330,7 @@ mod tests {
                 };
                 advance(b, step, s, k)
             }),
-            ("finish", |b, m, s, k| finish(b, (1.0, 1e-3), m, s, k)),
+            ("finish", |b, m, s, k| finish(b, 1.0, 1e-3, m, s, k)),
             ("finish_symplectic", |b, m, s, k| {
                 finish_symplectic(b, 1e-3, m, s, k)
             }),
