@@ -9,6 +9,7 @@
 
 use crate::case::{self, Case};
 use crate::core_probe::{self, CoreProbes};
+use crate::stolen_time;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use sph_waves::bodies::fluid::{PhaseTimes, Solver};
@@ -42,6 +43,10 @@ pub struct BenchResult {
     /// How much of a core the process got just before and after the timed
     /// steps.
     pub core_probes: CoreProbes,
+    /// The share of the time the machine's processors had work during the
+    /// timed steps that the host gave to other machines
+    /// (`stolen_time.rs`); none where it cannot be read.
+    pub stolen_share: Option<f64>,
     /// The processor (`cpu.rs`), when known.
     pub cpu: Option<String>,
 }
@@ -55,6 +60,9 @@ pub struct Timed {
     pub wall_seconds: f64,
     /// Wall seconds by phase.
     pub phases: PhaseTimes,
+    /// The share of the processors' busy time the host took
+    /// (`stolen_time.rs`).
+    pub stolen_share: Option<f64>,
 }
 
 /// Steps `solver` `warm_up` times untimed, then `steps` times on the clock.
@@ -69,13 +77,15 @@ pub fn time_steps(
     }
     let (before, phases_before) = (solver.clock().evaluations, solver.phase_times());
     let start = Instant::now();
-    for _ in 0..steps {
-        solver.step(coupling).context("timed step")?;
-    }
+    let (stepped, stolen_share) = stolen_time::around(|| {
+        (0..steps).try_for_each(|_| solver.step(coupling).context("timed step").map(drop))
+    });
+    stepped?;
     Ok(Timed {
         evaluations: solver.clock().evaluations - before,
         wall_seconds: start.elapsed().as_secs_f64(),
         phases: solver.phase_times().since(&phases_before),
+        stolen_share,
     })
 }
 
@@ -90,6 +100,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
         evaluations,
         wall_seconds,
         phases,
+        stolen_share,
     } = timed?;
     let fluid_particles = solver.particles().len();
     Ok(BenchResult {
@@ -103,6 +114,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
         threads: rayon::current_num_threads(),
         phase_seconds: phases,
         core_probes,
+        stolen_share,
         cpu: crate::cpu::description(),
     })
 }
@@ -111,7 +123,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
 pub fn format_bench(r: &BenchResult) -> String {
     let mut out = format!(
         "case        {}\nparticles   {} fluid, {} boundary\nsteps       {} ({} evaluations, after {WARM_UP} untimed)\n\
-         wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\ncore probe  {}\ncpu         {}\n",
+         wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\ncore probe  {}\nstolen      {}\ncpu         {}\n",
         r.case,
         r.fluid_particles,
         r.boundary_particles,
@@ -121,6 +133,7 @@ pub fn format_bench(r: &BenchResult) -> String {
         r.particle_evaluations_per_second,
         r.threads,
         r.core_probes.text(),
+        stolen_time::text(r.stolen_share),
         r.cpu.as_deref().unwrap_or("unknown")
     );
     out += &format_phases(&r.phase_seconds, r.wall_seconds);
@@ -139,6 +152,19 @@ pub fn format_phases(phases: &PhaseTimes, wall_seconds: f64) -> String {
     out
 }
 
+/// How many times `sph-cli bench --max-stolen` takes a run again before it
+/// keeps the last one whatever its stolen share: the host's spells of steal
+/// last minutes, so a few tries either find a quiet moment or show there is
+/// none.
+pub const RETRIES: usize = 3;
+
+/// Whether the host took more of `r`'s processor time than `limit` (a
+/// share, 0–1). A run whose share could not be read is kept: there is
+/// nothing to judge it by.
+pub fn too_stolen(r: &BenchResult, limit: Option<f64>) -> bool {
+    matches!((r.stolen_share, limit), (Some(s), Some(m)) if s > m)
+}
+
 /// The median throughput of repeated runs at one thread count.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct BenchMedian {
@@ -150,6 +176,9 @@ pub struct BenchMedian {
     pub median: f64,
     /// `median / (threads × the 1-thread median)`, when 1 thread was timed too.
     pub parallel_efficiency: Option<f64>,
+    /// The largest stolen share among the runs (`stolen_time.rs`), where
+    /// any could be read.
+    pub most_stolen: Option<f64>,
 }
 
 /// Groups `results` by thread count (in order of first appearance) and takes
@@ -158,15 +187,24 @@ pub fn summarise(results: &[BenchResult]) -> Vec<BenchMedian> {
     let mut groups: Vec<BenchMedian> = Vec::new();
     for r in results {
         let rate = r.particle_evaluations_per_second;
-        match groups.iter_mut().find(|g| g.threads == r.threads) {
-            Some(g) => g.runs.push(rate),
-            None => groups.push(BenchMedian {
-                threads: r.threads,
-                runs: vec![rate],
-                median: 0.0,
-                parallel_efficiency: None,
-            }),
-        }
+        let g = match groups.iter().position(|g| g.threads == r.threads) {
+            Some(k) => &mut groups[k],
+            None => {
+                groups.push(BenchMedian {
+                    threads: r.threads,
+                    runs: Vec::new(),
+                    median: 0.0,
+                    parallel_efficiency: None,
+                    most_stolen: None,
+                });
+                groups.last_mut().expect("just pushed")
+            }
+        };
+        g.runs.push(rate);
+        g.most_stolen = match (g.most_stolen, r.stolen_share) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
     }
     for g in &mut groups {
         g.median = median(&g.runs);
@@ -208,6 +246,9 @@ pub fn format_summary(medians: &[BenchMedian]) -> String {
         );
         if let Some(e) = g.parallel_efficiency.filter(|_| g.threads > 1) {
             out += &format!(", parallel efficiency {:.1}%", 100.0 * e);
+        }
+        if let Some(s) = g.most_stolen {
+            out += &format!(", up to {:.1}% stolen", 100.0 * s);
         }
         out += "\n";
     }
@@ -257,8 +298,20 @@ mod tests {
                 before: vec![probe],
                 after: vec![probe],
             },
+            stolen_share: None,
             cpu: None,
         }
+    }
+
+    #[test]
+    fn only_a_run_more_stolen_than_the_limit_is_too_stolen() {
+        let mut r = result(2, 1.0);
+        assert!(!too_stolen(&r, Some(0.05)), "an unread share is kept");
+        r.stolen_share = Some(0.05);
+        assert!(!too_stolen(&r, Some(0.05)));
+        assert!(!too_stolen(&r, None));
+        r.stolen_share = Some(0.43);
+        assert!(too_stolen(&r, Some(0.05)));
     }
 
     #[test]
@@ -272,8 +325,14 @@ mod tests {
             result(2, 10.0),
             result(2, 12.0),
         ];
+        let mut runs = runs;
+        // One 2-thread run read its stolen share, another did not.
+        runs[1].stolen_share = Some(0.25);
+        runs[3].stolen_share = Some(0.125);
         let s = summarise(&runs);
         assert_eq!(s.len(), 2);
+        assert_eq!((s[0].most_stolen, s[1].most_stolen), (None, Some(0.25)));
+        assert!(format_summary(&s).contains("efficiency 95.0%, up to 25.0% stolen"));
         assert_eq!((s[0].threads, s[0].median), (1, 5.0));
         // Even count: the mean of the middle two of 8, 9, 10, 12.
         assert_eq!((s[1].threads, s[1].median), (2, 9.5));

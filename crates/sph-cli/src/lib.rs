@@ -10,6 +10,7 @@ pub mod cpu;
 pub mod output;
 pub mod overrides;
 pub mod run;
+pub mod stolen_time;
 pub mod validate;
 pub mod wave_analysis;
 
@@ -74,6 +75,12 @@ struct BenchArgs {
     /// shared machine single runs vary by 10% or more.
     #[arg(long, default_value_t = 1)]
     repeat: usize,
+    /// Take a run again, up to three times, when the host took more than
+    /// this percentage of the time the processors had work (Linux's steal,
+    /// printed as `stolen`); the runs set aside are printed and counted, not
+    /// used in the medians.
+    #[arg(long, value_name = "PERCENT")]
+    max_stolen: Option<f64>,
     /// Also print the result as JSON.
     #[arg(long)]
     json: bool,
@@ -266,20 +273,46 @@ where
             } else {
                 args.threads.iter().map(|&t| Some(t)).collect()
             };
-            let mut results = Vec::new();
+            if let Some(m) = args.max_stolen {
+                anyhow::ensure!(
+                    m > 0.0 && m <= 100.0,
+                    "--max-stolen must be a percentage above 0 and at most 100, not {m}"
+                );
+            }
+            let limit = args.max_stolen.map(|m| m / 100.0);
+            let (mut results, mut set_aside) = (Vec::new(), Vec::new());
             for _ in 0..args.repeat {
                 for &threads in &pools {
-                    let result = in_pool(threads, || bench::bench(&case, args.steps))?;
-                    print!("{}", bench::format_bench(&result));
-                    results.push(result);
+                    for attempt in 0..=bench::RETRIES {
+                        let result = in_pool(threads, || bench::bench(&case, args.steps))?;
+                        print!("{}", bench::format_bench(&result));
+                        if attempt < bench::RETRIES && bench::too_stolen(&result, limit) {
+                            println!("(set aside: more stolen than --max-stolen; taken again)");
+                            set_aside.push(result);
+                        } else {
+                            results.push(result);
+                            break;
+                        }
+                    }
                 }
             }
             let summary = bench::summarise(&results);
             if results.len() > 1 {
                 print!("{}", bench::format_summary(&summary));
             }
+            if !set_aside.is_empty() {
+                println!(
+                    "{} run(s) set aside for stolen time above {}%",
+                    set_aside.len(),
+                    args.max_stolen.unwrap_or_default()
+                );
+            }
             if args.json {
-                let json = serde_json::json!({ "runs": results, "medians": summary });
+                let json = serde_json::json!({
+                    "runs": results,
+                    "medians": summary,
+                    "set_aside": set_aside,
+                });
                 println!("{}", serde_json::to_string_pretty(&json)?);
             }
             Ok(())

@@ -7,6 +7,7 @@ use crate::output::probes;
 use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
 use crate::output::summary::{EarlierTotals, Summary};
 use crate::output::xdmf::{Entry, write_xdmf};
+use crate::stolen_time::CpuTicks;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_waves::bodies::fluid::Solver;
@@ -72,6 +73,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
 
     let bar = progress_bar(case.time.end, opts.quiet);
     let probe_before = measure_each_thread();
+    let ticks_before = CpuTicks::now();
     let started = Instant::now();
     let first_step = run.solver.clock().step;
     let mut failure = None;
@@ -112,6 +114,9 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     bar.finish_and_clear();
     let earlier = run.earlier;
     let wall = earlier.wall_seconds + started.elapsed().as_secs_f64();
+    let stolen_share = ticks_before
+        .zip(CpuTicks::now())
+        .and_then(|(b, a)| b.stolen_share_until(&a));
     let core_probes = CoreProbes {
         before: probe_before,
         after: measure_each_thread(),
@@ -139,6 +144,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         snapshots: run.entries.len(),
         threads: rayon::current_num_threads(),
         core_probes: Some(core_probes),
+        stolen_share,
         cpu: crate::cpu::description(),
         exit_state: match (&failure, interrupted) {
             (Some(_), _) => "failed",

@@ -65,6 +65,13 @@ pub struct Summary {
     /// machine, not slow code, when these are high. Absent from older files.
     #[serde(default)]
     pub core_probes: Option<CoreProbes>,
+    /// The share of the time the machine's processors had work during this
+    /// invocation's time loop that the host gave to other virtual machines
+    /// (Linux's steal, `stolen_time.rs`): above a few percent the wall time
+    /// and the throughput are the host's, not the code's. Absent from older
+    /// files and where `/proc/stat` cannot be read.
+    #[serde(default)]
+    pub stolen_share: Option<f64>,
     /// The processor (`cpu.rs`): its name, family, model and stepping.
     /// Absent from older files.
     #[serde(default)]
