@@ -3,11 +3,11 @@
 
 use crate::boundary::{BoundaryParticles, rotate};
 use crate::force_law::{
-    BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, SolidFluidPair, Unmodified,
-    pressure_wall_layers,
+    BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, Unmodified, pressure_wall_layers,
 };
 use crate::inertia::{InertialShare, add_consistent_inertia, singular_inertia};
 use crate::solid_neighbours::SolidNeighbours;
+use crate::solid_pair_terms::{FluidFields, Near, PairShares, SolidSide, each_pair};
 use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
@@ -170,6 +170,9 @@ pub(crate) struct SolidChunk {
     pub(crate) inertia: Vec<InertialShare>,
     /// The chunk's particles' fluid candidates, kept between stages.
     pub(crate) neighbours: SolidNeighbours,
+    /// One solid particle's fluid neighbours within the support, gathered
+    /// before their pair terms are taken four at a time.
+    pub(crate) near: Vec<Near>,
 }
 
 /// Calls `f(i, r_bi, r)` for every fluid particle `i` within `radius` of the
@@ -739,46 +742,47 @@ impl Bodies {
             on_fluid,
             inertia,
             neighbours,
+            near,
             ..
         } = chunk;
         let listed = neighbours
             .refresh(stage, &sp.pos[range.clone()])
             .then_some(&*neighbours);
+        let fields = FluidFields {
+            mass: &fluid.mass,
+            rho: &fluid.rho,
+            vel: &fluid.vel,
+            accel: a_fluid,
+        };
         for (k, b) in range.clone().enumerate() {
             let (x_b, u_b, m_b) = (sp.pos[b], sp.vel[b], sp.mass[b]);
-            let mut force = DVec2::ZERO;
+            near.clear();
             fluid_within(stage, listed, k, x_b, support, |i, r_bi, r| {
-                let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
-                let (w, dw) = kernel.value_and_derivative(r);
-                let pair = SolidFluidPair {
-                    r_bi,
-                    r,
-                    k: k1d.value(r),
-                    w,
-                    m_i,
-                    rho_i,
-                    m_b,
-                    a_i: a_fluid[i],
-                };
-                let f_bi = law.solid_acceleration(&pair);
-                // The wall's own velocity in u_ij (no-slip).
-                let grad_w = grad_w_ib(r_bi, r, dw);
-                let viscous = visc.pair(&ViscousPair {
-                    m_j: m_b,
-                    rho_i,
-                    rho_j: rho0,
-                    r_ij: -r_bi,
-                    r2: r * r,
-                    u_ij: fluid.vel[i] - u_b,
-                    grad_w,
-                });
-                force += m_b * f_bi - m_i * viscous;
-                on_fluid.push((i as u32, -(m_b / m_i) * f_bi + viscous, 0.0));
+                near.push((i as u32, r_bi, r));
+            });
+            let side = SolidSide {
+                kernel,
+                k1d,
+                visc,
+                law,
+                rho0,
+                m_b,
+                u_b,
+            };
+            let mut force = DVec2::ZERO;
+            if near.is_empty() {
+                // Most of a tank's wall is dry: no pairs to take.
+                forces.push(force);
+                continue;
+            }
+            each_pair(&side, &fields, near, |i, s: PairShares| {
+                force += s.on_solid;
+                on_fluid.push((i, s.on_fluid, 0.0));
                 if L::DEFERS_INERTIA {
                     inertia.push(InertialShare {
                         b: (b - range.start) as u32,
-                        i: i as u32,
-                        q: m_b * w / rho_i,
+                        i,
+                        q: s.q,
                     });
                 }
             });

@@ -3,6 +3,7 @@
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+use sph_fluid::kernels::Lane;
 
 /// Inside `(1 + GAP_FLOOR)·dx/β` of a solid particle the repulsion is held
 /// at its value there: the paper's `(|r| − dx/β)²` would otherwise reach
@@ -107,6 +108,43 @@ pub struct SolidFluidPair {
     pub a_i: DVec2,
 }
 
+/// [`SolidFluidPair`] for one pair or for several in SIMD lanes ([`Lane`]),
+/// vectors as their x and y.
+#[derive(Debug, Clone, Copy)]
+pub struct SolidFluidLanes<T> {
+    /// `r_bi`, x and y.
+    pub r_bi: (T, T),
+    /// `|r_bi|`.
+    pub r: T,
+    /// `K(|r_bi|/h)`, Eq. 15.
+    pub k: T,
+    /// `W_bi`.
+    pub w: T,
+    /// `m_i`.
+    pub m_i: T,
+    /// `ρ_i`.
+    pub rho_i: T,
+    /// `m_b`.
+    pub m_b: T,
+    /// `a_i`, x and y.
+    pub a_i: (T, T),
+}
+
+impl From<&SolidFluidPair> for SolidFluidLanes<f64> {
+    fn from(p: &SolidFluidPair) -> Self {
+        Self {
+            r_bi: (p.r_bi.x, p.r_bi.y),
+            r: p.r,
+            k: p.k,
+            w: p.w,
+            m_i: p.m_i,
+            rho_i: p.rho_i,
+            m_b: p.m_b,
+            a_i: (p.a_i.x, p.a_i.y),
+        }
+    }
+}
+
 /// The Eq. 14 term, per unit mass of the solid particle `b`, due to fluid
 /// particle `i`: `(α/β) r_bi/(|r_bi| − dx/β)² K(|r_bi|/h) 2m_i/(m_b + m_i)`,
 /// with a per-axis `α` (Eq. 18) and the gap floored at `GAP_FLOOR · dx/β`.
@@ -115,21 +153,52 @@ pub struct SolidFluidPair {
 /// direction and get no force.
 #[inline]
 pub fn repulsion_eq14(alpha: DVec2, beta: f64, dx: f64, pair: &SolidFluidPair) -> DVec2 {
-    if pair.r <= 0.0 {
-        return DVec2::ZERO;
-    }
+    let (x, y) = repulsion_eq14_lanes((alpha.x, alpha.y), beta, dx, &pair.into());
+    DVec2::new(x, y)
+}
+
+/// [`repulsion_eq14`] for one pair or for several in SIMD lanes, as x and
+/// y: the same operations in the same order, so each lane has the scalar
+/// bits. A lane with `r ≤ 0` gets `+0.0`.
+#[inline(always)]
+pub fn repulsion_eq14_lanes<T: Lane>(
+    alpha: (f64, f64),
+    beta: f64,
+    dx: f64,
+    pair: &SolidFluidLanes<T>,
+) -> (T, T) {
+    let c = |x| pair.r.splat(x);
     let ds = dx / beta;
-    let r_eff = pair.r.max((1.0 + GAP_FLOOR) * ds);
-    let gap = r_eff - ds;
-    let magnitude = r_eff / (gap * gap) * pair.k * 2.0 * pair.m_i / (pair.m_b + pair.m_i) / beta;
-    alpha * (pair.r_bi / pair.r) * magnitude
+    let r_eff = pair.r.max(c((1.0 + GAP_FLOOR) * ds));
+    let gap = r_eff - c(ds);
+    let magnitude =
+        r_eff / (gap * gap) * pair.k * c(2.0) * pair.m_i / (pair.m_b + pair.m_i) / c(beta);
+    let x = c(alpha.0) * (pair.r_bi.0 / pair.r) * magnitude;
+    let y = c(alpha.1) * (pair.r_bi.1 / pair.r) * magnitude;
+    (pair.r.positive_or_zero(x), pair.r.positive_or_zero(y))
 }
 
 /// The paper's additional term of Eq. 17, per unit mass of `b`:
 /// `(b − a_i) W_bi m_i/ρ_i`, with `b` the body force per unit mass (gravity).
 #[inline]
 pub fn inertial_term_eq17(body_force: DVec2, pair: &SolidFluidPair) -> DVec2 {
-    (body_force - pair.a_i) * (pair.w * pair.m_i / pair.rho_i)
+    let (x, y) = inertial_term_eq17_lanes((body_force.x, body_force.y), &pair.into());
+    DVec2::new(x, y)
+}
+
+/// [`inertial_term_eq17`] for one pair or for several in SIMD lanes, as x
+/// and y, with each lane the scalar bits.
+#[inline(always)]
+pub fn inertial_term_eq17_lanes<T: Lane>(
+    body_force: (f64, f64),
+    pair: &SolidFluidLanes<T>,
+) -> (T, T) {
+    let c = |x| pair.r.splat(x);
+    let s = pair.w * pair.m_i / pair.rho_i;
+    (
+        (c(body_force.0) - pair.a_i.0) * s,
+        (c(body_force.1) - pair.a_i.1) * s,
+    )
 }
 
 /// Eq. 17 solved for the fluid particle's own acceleration: with
@@ -154,7 +223,16 @@ pub trait BoundaryForce: Copy + Send + Sync {
     const DEFERS_INERTIA: bool = false;
 
     /// `f_bi` for one pair.
-    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2;
+    #[inline]
+    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
+        let (x, y) = self.solid_acceleration_lanes(&pair.into());
+        DVec2::new(x, y)
+    }
+
+    /// [`BoundaryForce::solid_acceleration`] for one pair or for several in
+    /// SIMD lanes ([`Lane`]), as x and y: the same operations in the same
+    /// order, so each lane has the scalar bits.
+    fn solid_acceleration_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T);
 }
 
 /// Monaghan & Kajtar's force as the paper writes it, Eq. 14.
@@ -169,9 +247,9 @@ pub struct Unmodified {
 }
 
 impl BoundaryForce for Unmodified {
-    #[inline]
-    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
-        repulsion_eq14(DVec2::splat(self.alpha), self.beta, self.dx, pair)
+    #[inline(always)]
+    fn solid_acceleration_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T) {
+        repulsion_eq14_lanes((self.alpha, self.alpha), self.beta, self.dx, pair)
     }
 }
 
@@ -194,15 +272,24 @@ impl Modified {
     /// Eq. 14 with `α_x = φ α_y` (Eq. 18): Eq. 17 without its inertial term.
     #[inline]
     pub fn repulsion(&self, pair: &SolidFluidPair) -> DVec2 {
-        let alpha = DVec2::new(self.phi * self.alpha, self.alpha);
-        repulsion_eq14(alpha, self.beta, self.dx, pair)
+        let (x, y) = self.repulsion_lanes(&pair.into());
+        DVec2::new(x, y)
+    }
+
+    /// [`Modified::repulsion`] for one pair or for several in SIMD lanes.
+    #[inline(always)]
+    pub fn repulsion_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T) {
+        let alpha = (self.phi * self.alpha, self.alpha);
+        repulsion_eq14_lanes(alpha, self.beta, self.dx, pair)
     }
 }
 
 impl BoundaryForce for Modified {
-    #[inline]
-    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
-        self.repulsion(pair) + inertial_term_eq17(self.body_force, pair)
+    #[inline(always)]
+    fn solid_acceleration_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T) {
+        let (rx, ry) = self.repulsion_lanes(pair);
+        let (ix, iy) = inertial_term_eq17_lanes((self.body_force.x, self.body_force.y), pair);
+        (rx + ix, ry + iy)
     }
 }
 
@@ -214,9 +301,9 @@ pub struct ModifiedConsistent(pub Modified);
 impl BoundaryForce for ModifiedConsistent {
     const DEFERS_INERTIA: bool = true;
 
-    #[inline]
-    fn solid_acceleration(&self, pair: &SolidFluidPair) -> DVec2 {
-        self.0.repulsion(pair)
+    #[inline(always)]
+    fn solid_acceleration_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T) {
+        self.0.repulsion_lanes(pair)
     }
 }
 

@@ -11,6 +11,7 @@
 //! | Eq. 17 with the current `a_i`, solved for exactly | [`force_law::consistent_acceleration`] (`inertia.rs`) |
 //! | walls with the fluid's pressure (Adami et al. 2012, not the paper's) | [`wall_pressure`] |
 //! | the force-law trait | [`force_law::BoundaryForce`] ([`force_law::Unmodified`], [`force_law::Modified`]) |
+//! | one solid–fluid pair's terms, four pairs to an AVX2 register | `solid_pair_terms.rs` |
 //! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
 //! | rigid-body motion, Eq. 11–12 | [`RigidBody::accelerations`] |
 //! | pressure on a body (Section 4.2) | [`gauge::pressure_at`] |
@@ -30,6 +31,7 @@ mod inertia;
 pub mod scenes;
 mod settings;
 mod solid_neighbours;
+mod solid_pair_terms;
 pub mod wall_pressure;
 pub mod wedge_entry;
 

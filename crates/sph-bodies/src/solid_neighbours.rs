@@ -46,12 +46,16 @@ impl SolidNeighbours {
         // The fluid list's skin `s`: the grid's radius is `2h + s`.
         let settings = stage.settings;
         let half_skin = 0.5 * settings.neighbour_skin_over_h * settings.h();
+        // A particle that has not moved since its list was made (a fixed
+        // wall's, at every stage) is in the same cell of the same grid and
+        // within the skin: the tests below would pass, so they are skipped.
         let still_good = self.generation == Some(grid.generation())
             && self.made_at.len() == positions.len()
             && positions.iter().enumerate().all(|(k, &x)| {
-                grid.query_cell(x) == self.cells[k]
-                    && grid.bbox().min_image(x - self.made_at[k]).length_squared()
-                        <= half_skin * half_skin
+                x == self.made_at[k]
+                    || (grid.query_cell(x) == self.cells[k]
+                        && grid.bbox().min_image(x - self.made_at[k]).length_squared()
+                            <= half_skin * half_skin)
             });
         if still_good {
             return true;
@@ -224,5 +228,70 @@ mod tests {
             ..stage
         };
         assert!(!lists.refresh(&blind, &solids));
+    }
+
+    /// Solid particles that do not move (a fixed wall) keep their lists
+    /// stage after stage without being tested, and have them made again,
+    /// from the new binning, once the grid is rebuilt.
+    #[test]
+    fn still_particles_keep_their_lists_until_the_grid_is_rebuilt() {
+        let settings = FluidSettings {
+            dx: 0.01,
+            ..FluidSettings::default()
+        };
+        let radius = 2.0 * settings.h() + settings.neighbour_skin_over_h * settings.h();
+        let bbox = GridBox::new(DVec2::splat(-0.1), DVec2::splat(0.5));
+        let water = |shift: f64| -> Vec<DVec2> {
+            (0..400u64)
+                .map(|k| DVec2::new((k % 20) as f64, (k / 20) as f64) * 0.01 + DVec2::splat(shift))
+                .collect()
+        };
+        let wall: Vec<DVec2> = (0..25)
+            .map(|k| DVec2::new(k as f64 * 0.008, -0.01))
+            .collect();
+        let stage_on = |grid: &CellGrid,
+                        particles: &Particles,
+                        reference: &[DVec2],
+                        lists: &mut SolidNeighbours| {
+            let pressure = vec![0.0; particles.len()];
+            let stage = Stage {
+                time: 0.0,
+                index: 0,
+                particles,
+                pressure: &pressure,
+                grid,
+                bbox: &bbox,
+                settings: &settings,
+                previous_accel: &[],
+                reference,
+            };
+            assert!(lists.refresh(&stage, &wall));
+            wall.iter()
+                .enumerate()
+                .map(|(k, &x)| {
+                    record(|f| lists.for_each_within(&stage, k, x, 2.0 * settings.h(), f))
+                })
+                .collect::<Vec<Calls>>()
+        };
+        let (first, second) = (water(0.0), water(0.004));
+        let grid1 = CellGrid::build(bbox, radius, &first).unwrap();
+        let p1 = Particles::uniform(first.clone(), vec![DVec2::ZERO; 400], 1000.0, 0.1);
+        let mut lists = SolidNeighbours::default();
+        let made = stage_on(&grid1, &p1, &first, &mut lists);
+        let candidates = lists.candidates.clone();
+        assert!(made.iter().any(|calls| !calls.is_empty()));
+        // The same grid: kept, the same pairs.
+        assert_eq!(stage_on(&grid1, &p1, &first, &mut lists), made);
+        assert_eq!(lists.candidates, candidates);
+        // The water moved and was binned again: made anew from it, as the
+        // grid query on the new binning finds them.
+        let grid2 = CellGrid::build(bbox, radius, &second).unwrap();
+        let p2 = Particles::uniform(second.clone(), vec![DVec2::ZERO; 400], 1000.0, 0.1);
+        let again = stage_on(&grid2, &p2, &second, &mut lists);
+        assert_ne!(lists.candidates, candidates);
+        for (k, &x) in wall.iter().enumerate() {
+            let from_grid = record(|f| grid2.for_each_within(&p2.pos, x, 2.0 * settings.h(), f));
+            assert_eq!(again[k], from_grid, "wall particle {k}");
+        }
     }
 }

@@ -1,5 +1,7 @@
 //! The 1D Wendland quintic of the paper's Eq. 15, used by the boundary force.
 
+use crate::Lane;
+
 /// The 1D Wendland quintic of the paper's Eq. 15 (Monaghan & Kajtar 2009):
 ///
 /// ```text
@@ -38,13 +40,19 @@ impl WendlandQuintic1D {
     /// `K(q)`, Eq. 15, for `q ≥ 0` (zero for `q ≥ 2`).
     #[inline]
     pub fn of_q(q: f64) -> f64 {
-        if q < 2.0 {
-            let t = 2.0 - q;
-            let t2 = t * t;
-            Self::W5 * (1.0 + 2.5 * q + 2.0 * q * q) * t2 * t2 * t
-        } else {
-            0.0
-        }
+        Self::of_q_lanes(q)
+    }
+
+    /// [`WendlandQuintic1D::of_q`] for one `q` or for several in SIMD lanes
+    /// ([`Lane`]): the same operations in the same order, so that each lane
+    /// has the scalar bits. Zero where `2 − q` is not positive.
+    #[inline(always)]
+    pub fn of_q_lanes<T: Lane>(q: T) -> T {
+        let c = |x| q.splat(x);
+        let t = c(2.0) - q;
+        let t2 = t * t;
+        let k = c(Self::W5) * (c(1.0) + c(2.5) * q + c(2.0) * q * q) * t2 * t2 * t;
+        t.positive_or_zero(k)
     }
 
     /// `dK/dq = −7 w5 q (1 + 2q)(2 − q)⁴`, the derivative of Eq. 15, for `q ≥ 0`.
@@ -62,6 +70,54 @@ impl WendlandQuintic1D {
     /// `K(r/h)` for a distance `r ≥ 0`.
     #[inline]
     pub fn value(&self, r: f64) -> f64 {
-        Self::of_q(r * self.inv_h)
+        self.value_lanes(r)
+    }
+
+    /// [`WendlandQuintic1D::value`] for one distance or for several in SIMD
+    /// lanes, with each lane the scalar bits.
+    #[inline(always)]
+    pub fn value_lanes<T: Lane>(&self, r: T) -> T {
+        Self::of_q_lanes(r * r.splat(self.inv_h))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Eq. 15 as it was written before the lanes, with its branch.
+    fn branchy(q: f64) -> f64 {
+        if q < 2.0 {
+            let t = 2.0 - q;
+            let t2 = t * t;
+            WendlandQuintic1D::W5 * (1.0 + 2.5 * q + 2.0 * q * q) * t2 * t2 * t
+        } else {
+            0.0
+        }
+    }
+
+    /// The one formula gives the branchy one's bits at every `q`, the
+    /// support's edge and beyond included, and four lanes give the scalar
+    /// bits lane by lane (skipped on a CPU without AVX2).
+    #[test]
+    fn the_lanes_formula_gives_the_branchy_bits() {
+        let k = WendlandQuintic1D::new(0.013);
+        let rs: Vec<f64> = (0..=2000).map(|n| n as f64 * 1.5e-5).collect();
+        for &r in &rs {
+            let q = r * (1.0 / 0.013);
+            assert_eq!(k.value(r).to_bits(), branchy(q).to_bits(), "r = {r}");
+        }
+        assert_eq!(WendlandQuintic1D::of_q(2.0).to_bits(), 0.0f64.to_bits());
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            for four in rs.chunks_exact(4) {
+                let r = [four[0], four[1], four[2], four[3]];
+                // SAFETY: the CPU was checked for AVX2 above.
+                let lanes = k.value_lanes(unsafe { crate::F64x4::from_array(r) });
+                for (got, r) in lanes.to_array().into_iter().zip(r) {
+                    assert_eq!(got.to_bits(), k.value(r).to_bits());
+                }
+            }
+        }
     }
 }

@@ -71,6 +71,18 @@ impl F64x4 {
         }
     }
 
+    /// Four values, lane `l` from `x[l]`.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have AVX2.
+    #[inline(always)]
+    pub unsafe fn from_array(x: [f64; 4]) -> Self {
+        // SAFETY: the caller guarantees AVX2; `x` holds four `f64` (an
+        // unaligned load).
+        Self(unsafe { _mm256_loadu_pd(x.as_ptr()) })
+    }
+
     /// The four lanes in order.
     #[inline(always)]
     pub fn to_array(self) -> [f64; 4] {
