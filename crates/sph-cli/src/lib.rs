@@ -386,6 +386,10 @@ fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<R> + Send
         .install(f)
 }
 
+/// Above this stolen share a run's timings are noted as the host's: a few
+/// percent is ordinary on a shared machine, a tenth slows every phase.
+const NOTED_STOLEN_SHARE: f64 = 0.1;
+
 fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
     let case = resolve(&args.case)?;
     let out = match (&args.case.resume, &args.out) {
@@ -423,6 +427,12 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
         eprintln!(
             "note: the density floor (fluid.density_floor) held {} particle-steps; see summary.json",
             summary.density_floor_hits
+        );
+    }
+    if let Some(share) = summary.stolen_share.filter(|&s| s > NOTED_STOLEN_SHARE) {
+        eprintln!(
+            "note: the host took {:.0}% of the time this machine's processors had work (stolen_share in summary.json); the wall time and throughput are slower than the code",
+            100.0 * share
         );
     }
     if summary.exit_state == "interrupted" {
