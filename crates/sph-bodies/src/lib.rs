@@ -32,6 +32,8 @@ pub mod scenes;
 mod settings;
 mod solid_neighbours;
 mod solid_pair_terms;
+#[cfg(test)]
+mod test_noise;
 pub mod wall_pressure;
 pub mod wedge_entry;
 

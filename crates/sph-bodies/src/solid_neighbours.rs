@@ -119,13 +119,7 @@ mod tests {
     use sph_fluid::kernels::{CellGrid, GridBox};
     use sph_fluid::{FluidSettings, Particles};
 
-    /// A reproducible number in [−1, 1).
-    fn noise(k: u64) -> f64 {
-        let x = k
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((x >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_noise::noise;
 
     /// Everything the grid query would call, as exact bits.
     type Calls = Vec<(usize, [u64; 3])>;

@@ -260,13 +260,7 @@ mod tests {
     use sph_fluid::kernels::{CubicSpline, WendlandC2};
     use sph_fluid::viscosity::{ArtificialViscosity, LoShao, ViscousPair};
 
-    /// A reproducible number in [−1, 1).
-    fn noise(k: u64) -> f64 {
-        let x = k
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((x >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_noise::noise;
 
     /// One pair's shares as the loop wrote them before the lanes, through
     /// the scalar calls of each law.
