@@ -7,7 +7,9 @@ use crate::force_law::{
 };
 use crate::inertia::{InertialShare, add_consistent_inertia, singular_inertia};
 use crate::solid_neighbours::SolidNeighbours;
-use crate::solid_pair_terms::{FluidFields, Near, PairShares, SolidSide, each_pair};
+use crate::solid_pair_terms::{
+    FluidFields, Near, PairShares, SolidSide, each_pair, grad_w_ib_lanes,
+};
 use crate::wall_pressure::PressureSums;
 use crate::{BodyError, BodyState, BoundarySettings, Dof, ForceLaw, RigidBody, Shape};
 use glam::DVec2;
@@ -231,11 +233,8 @@ fn extrapolated_pressure<K: Kernel>(
 /// `r_ib = −r_bi`); zero for coincident particles, which have no direction.
 #[inline]
 fn grad_w_ib(r_bi: DVec2, r: f64, dw: f64) -> DVec2 {
-    if r > 0.0 {
-        -r_bi * (dw / r)
-    } else {
-        DVec2::ZERO
-    }
+    let (x, y) = grad_w_ib_lanes((r_bi.x, r_bi.y), r, dw);
+    DVec2::new(x, y)
 }
 
 /// Every body's particle ranges cut into [`SolidChunk`]s.
@@ -760,6 +759,12 @@ impl Bodies {
             fluid_within(stage, listed, k, x_b, support, |i, r_bi, r| {
                 near.push((i as u32, r_bi, r));
             });
+            let mut force = DVec2::ZERO;
+            if near.is_empty() {
+                // Most of a tank's wall is dry: no pairs to take.
+                forces.push(force);
+                continue;
+            }
             let side = SolidSide {
                 kernel,
                 k1d,
@@ -769,12 +774,6 @@ impl Bodies {
                 m_b,
                 u_b,
             };
-            let mut force = DVec2::ZERO;
-            if near.is_empty() {
-                // Most of a tank's wall is dry: no pairs to take.
-                forces.push(force);
-                continue;
-            }
             each_pair(&side, &fields, near, |i, s: PairShares| {
                 force += s.on_solid;
                 on_fluid.push((i, s.on_fluid, 0.0));

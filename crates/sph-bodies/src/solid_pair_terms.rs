@@ -84,6 +84,18 @@ struct PairLanes<T> {
     vel_i: (T, T),
 }
 
+/// `∇_i W_ib = −r_bi W'(r)/r` of a fluid particle `i` and a solid particle
+/// `b`, for one pair or for several in lanes, as x and y; zero for
+/// coincident particles, which have no direction.
+#[inline(always)]
+pub(crate) fn grad_w_ib_lanes<T: Lane>(r_bi: (T, T), r: T, dw: T) -> (T, T) {
+    let g = dw / r;
+    (
+        r.positive_or_zero(-r_bi.0 * g),
+        r.positive_or_zero(-r_bi.1 * g),
+    )
+}
+
 /// The shares of the pairs in `p` (Eq. 6, 10, 14/17, 15), in the order of
 /// operations of the pair-by-pair loop, so each lane has its bits.
 #[inline(always)]
@@ -106,12 +118,7 @@ fn shares<T: Lane, K: Kernel, V: ViscousTerm, L: BoundaryForce>(
         a_i: p.a_i,
     };
     let f = s.law.solid_acceleration_lanes(&pair);
-    // ∇_i W_ib = −r_bi W'(r)/r, zero for coincident particles.
-    let g = dw / r;
-    let grad_w = (
-        r.positive_or_zero(-p.r_bi.0 * g),
-        r.positive_or_zero(-p.r_bi.1 * g),
-    );
+    let grad_w = grad_w_ib_lanes(p.r_bi, r, dw);
     // The solid particle as a neighbour at ρ0 with its own velocity.
     let rho_b = c(s.rho0);
     let d = s.visc.denominator_lanes(p.rho_i, rho_b, r * r);

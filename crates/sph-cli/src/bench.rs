@@ -187,9 +187,10 @@ pub fn summarise(results: &[BenchResult]) -> Vec<BenchMedian> {
     let mut groups: Vec<BenchMedian> = Vec::new();
     for r in results {
         let rate = r.particle_evaluations_per_second;
-        let g = match groups.iter().position(|g| g.threads == r.threads) {
-            Some(k) => &mut groups[k],
-            None => {
+        let k = groups
+            .iter()
+            .position(|g| g.threads == r.threads)
+            .unwrap_or_else(|| {
                 groups.push(BenchMedian {
                     threads: r.threads,
                     runs: Vec::new(),
@@ -197,9 +198,9 @@ pub fn summarise(results: &[BenchResult]) -> Vec<BenchMedian> {
                     parallel_efficiency: None,
                     most_stolen: None,
                 });
-                groups.last_mut().expect("just pushed")
-            }
-        };
+                groups.len() - 1
+            });
+        let g = &mut groups[k];
         g.runs.push(rate);
         g.most_stolen = match (g.most_stolen, r.stolen_share) {
             (Some(a), Some(b)) => Some(a.max(b)),

@@ -7,7 +7,7 @@ use crate::output::probes;
 use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
 use crate::output::summary::{EarlierTotals, Summary};
 use crate::output::xdmf::{Entry, write_xdmf};
-use crate::stolen_time::CpuTicks;
+use crate::stolen_time::{CpuTicks, stolen_share_since};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sph_waves::bodies::fluid::Solver;
@@ -114,9 +114,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     bar.finish_and_clear();
     let earlier = run.earlier;
     let wall = earlier.wall_seconds + started.elapsed().as_secs_f64();
-    let stolen_share = ticks_before
-        .zip(CpuTicks::now())
-        .and_then(|(b, a)| b.stolen_share_until(&a));
+    let stolen_share = stolen_share_since(ticks_before);
     let core_probes = CoreProbes {
         before: probe_before,
         after: measure_each_thread(),

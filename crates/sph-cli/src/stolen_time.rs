@@ -65,15 +65,20 @@ impl CpuTicks {
     }
 }
 
+/// The stolen share from the reading `before` (taken with
+/// [`CpuTicks::now`]) until now; none where either cannot be read.
+pub fn stolen_share_since(before: Option<CpuTicks>) -> Option<f64> {
+    before
+        .zip(CpuTicks::now())
+        .and_then(|(b, a)| b.stolen_share_until(&a))
+}
+
 /// The stolen share over `work`, and what `work` returned; none where
 /// `/proc/stat` cannot be read.
 pub fn around<T>(work: impl FnOnce() -> T) -> (T, Option<f64>) {
     let before = CpuTicks::now();
     let out = work();
-    let share = before
-        .zip(CpuTicks::now())
-        .and_then(|(b, a)| b.stolen_share_until(&a));
-    (out, share)
+    (out, stolen_share_since(before))
 }
 
 /// A share for the lines `sph-cli` prints: "47.5% of the time the

@@ -369,7 +369,6 @@ impl Solver {
             .reduce(|| (usize::MAX, 0), |(a, m), (b, n)| (a.min(b), m + n));
         self.floor_hits += hits;
         let bad = (first_bad != usize::MAX).then_some(first_bad);
-        let p = &self.particles;
         let Some(i) = bad else { return Ok(()) };
         let (step, time, id, position) = (self.clock.step, self.clock.time, p.id[i], p.pos[i]);
         let field = if !position.is_finite() {
