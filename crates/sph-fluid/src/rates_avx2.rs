@@ -78,10 +78,19 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
                 half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r0, r1, r2, r3], inv_w_dx, n)
             };
             add(&mut lo, t);
-            let t = unsafe {
-                half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r4, r5, r6, r7], inv_w_dx, n)
-            };
-            add(&mut hi, t);
+            // A last chunk of at most four neighbours has only padding in
+            // its upper half: self-pairs, whose terms are ±0 and leave a
+            // lane's sum as it was (a sum that starts at +0 is never −0).
+            // Skipping them keeps the bits and takes 7.5% off the pair
+            // loop's instructions in a flowing run, where the neighbour
+            // counts no longer fill whole chunks of eight as they do on the
+            // lattice at rest (docs/performance.md, step 25).
+            if chunk.len() > LANES / 2 {
+                let t = unsafe {
+                    half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r4, r5, r6, r7], inv_w_dx, n)
+                };
+                add(&mut hi, t);
+            }
         }
         // The eight lanes' sums, added in lane order as the array loop does.
         let mut sums = [0.0; 3];

@@ -212,6 +212,14 @@ pub(crate) mod tests {
         let (packed, cache) = scene(&settings);
         let h = settings.h();
         let n = packed.len();
+        // Both kinds of last chunk occur: one of at most four neighbours,
+        // whose upper half the AVX2 block skips, and a longer one.
+        let lanes = crate::neighbour_lanes::LANES;
+        let tails: Vec<usize> = (0..n)
+            .map(|i| cache.list().neighbours(i).len() % lanes)
+            .collect();
+        assert!(tails.iter().any(|t| (1..=lanes / 2).contains(t)));
+        assert!(tails.iter().any(|&t| t > lanes / 2));
         for artificial in [true, false] {
             let c = PairConstants {
                 gravity: DVec2::new(0.0, -9.81),
