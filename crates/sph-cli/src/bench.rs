@@ -6,6 +6,11 @@
 //! full rate computation of one fluid particle at one stage (continuity,
 //! momentum with artificial pressure, viscosity, the solid–fluid forces and
 //! the neighbour search amortised over the steps), as in `summary.json`.
+//!
+//! The case's first steps have the water at rest, on its lattice, where
+//! every interior particle has the same neighbours. `--from RUN` starts
+//! instead from the last snapshot of a run, so that the timed steps are a
+//! flowing state's, with the neighbour counts and list rebuilds a run has.
 
 use crate::case::{self, Case};
 use crate::core_probe::{self, CoreProbes};
@@ -14,6 +19,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use sph_waves::bodies::fluid::{PhaseTimes, Solver};
 use sph_waves::flume::Flume;
+use std::path::Path;
 use std::time::Instant;
 
 /// Untimed steps before the clock starts.
@@ -28,6 +34,9 @@ pub struct BenchResult {
     pub fluid_particles: usize,
     /// Wall and body particles.
     pub boundary_particles: usize,
+    /// The simulated time the timed steps start from (after the warm-up):
+    /// near 0 for a fresh case, a run's last snapshot with `--from`.
+    pub start_time: f64,
     /// Timed steps.
     pub steps: u64,
     /// Timed rate evaluations (4 per RK4 step, 2 per symplectic one).
@@ -89,13 +98,22 @@ pub fn time_steps(
     })
 }
 
-/// Builds `case` and times `steps` steps of it.
-pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
+/// Builds `case`, or restores the last snapshot of the run in `from` (whose
+/// case `case` must be), and times `steps` steps of it.
+pub fn bench(case: &Case, from: Option<&Path>, steps: u64) -> Result<BenchResult> {
     anyhow::ensure!(steps > 0, "--steps must be at least 1");
-    let built = case::build(case)?;
-    let (mut solver, mut flume) = (built.solver, built.flume);
-    let (timed, core_probes) =
-        core_probe::around(|| time_steps(&mut solver, &mut flume, WARM_UP, steps));
+    let (mut solver, mut flume) = match from {
+        Some(dir) => crate::run::restored_last(case, dir)?,
+        None => {
+            let built = case::build(case)?;
+            (built.solver, built.flume)
+        }
+    };
+    for _ in 0..WARM_UP {
+        solver.step(&mut flume).context("warm-up step")?;
+    }
+    let start_time = solver.clock().time;
+    let (timed, core_probes) = core_probe::around(|| time_steps(&mut solver, &mut flume, 0, steps));
     let Timed {
         evaluations,
         wall_seconds,
@@ -107,6 +125,7 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
         case: case.name.clone(),
         fluid_particles,
         boundary_particles: flume.bodies.particles().len(),
+        start_time,
         steps,
         evaluations,
         wall_seconds,
@@ -122,13 +141,14 @@ pub fn bench(case: &Case, steps: u64) -> Result<BenchResult> {
 /// The result as the lines `sph-cli bench` prints.
 pub fn format_bench(r: &BenchResult) -> String {
     let mut out = format!(
-        "case        {}\nparticles   {} fluid, {} boundary\nsteps       {} ({} evaluations, after {WARM_UP} untimed)\n\
+        "case        {}\nparticles   {} fluid, {} boundary\nsteps       {} ({} evaluations, after {WARM_UP} untimed, from t = {:.4} s)\n\
          wall        {:.3} s\nthroughput  {:.3e} particle-evaluations/s\nthreads     {}\ncore probe  {}\nstolen      {}\ncpu         {}\n",
         r.case,
         r.fluid_particles,
         r.boundary_particles,
         r.steps,
         r.evaluations,
+        r.start_time,
         r.wall_seconds,
         r.particle_evaluations_per_second,
         r.threads,
@@ -266,7 +286,7 @@ mod tests {
         let path = case::find_case("dambreak", &crate::cases_dir()).unwrap();
         let (mut c, _) = case::load_case_file(&path).unwrap();
         c.fluid.dx = 0.05;
-        let r = bench(&c, 3).unwrap();
+        let r = bench(&c, None, 3).unwrap();
         // 0.5 m × 1 m of water at dx = 0.05: 10 × 20 particles.
         assert_eq!(r.fluid_particles, 200);
         assert_eq!((r.steps, r.evaluations), (3, 12));
@@ -277,7 +297,38 @@ mod tests {
         assert!(p.fluid_rates > 0.0 && p.stage_update > 0.0, "{p:?}");
         assert!(p.total() <= r.wall_seconds, "{p:?} in {} s", r.wall_seconds);
         assert!(format_bench(&r).contains("fluid rates"));
-        assert!(bench(&c, 0).is_err());
+        assert!(bench(&c, None, 0).is_err());
+    }
+
+    /// `--from` times the steps after a run's last snapshot: its clock and
+    /// its particles, not the case's first steps.
+    #[test]
+    fn a_bench_from_a_run_starts_at_its_last_snapshot() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("db");
+        let out = dir.to_str().unwrap();
+        let args = ["dambreak", "--dx", "0.05", "--t-end", "0.1", "--quiet"];
+        crate::run(["sph-cli"].into_iter().chain(args).chain(["--out", out])).unwrap();
+        let (c, _) = case::load_case_file(&dir.join("case.ron")).unwrap();
+
+        let fresh = bench(&c, None, 2).unwrap();
+        let from = bench(&c, Some(&dir), 2).unwrap();
+        // The last snapshot is at t = 0.1 s; the warm-up's five steps of
+        // about 0.4 ms each follow it. A fresh case starts at 0.
+        assert!(
+            (0.1..0.11).contains(&from.start_time),
+            "{}",
+            from.start_time
+        );
+        assert!(fresh.start_time < 0.01, "{}", fresh.start_time);
+        assert_eq!((from.fluid_particles, from.evaluations), (200, 8));
+        assert!(format_bench(&from).contains("from t = 0.10"));
+
+        // A folder with no snapshots is an error that names it.
+        let empty = tmp.path().join("empty");
+        std::fs::create_dir_all(&empty).unwrap();
+        let e = bench(&c, Some(&empty), 1).unwrap_err().to_string();
+        assert!(e.contains("no snapshots") && e.contains("empty"), "{e}");
     }
 
     fn result(threads: usize, rate: f64) -> BenchResult {
@@ -289,6 +340,7 @@ mod tests {
             case: "x".into(),
             fluid_particles: 1,
             boundary_particles: 0,
+            start_time: 0.0,
             steps: 1,
             evaluations: 4,
             wall_seconds: 1.0,

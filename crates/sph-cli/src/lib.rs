@@ -60,6 +60,11 @@ struct BenchArgs {
     /// Particle spacing, m (default: the case's).
     #[arg(long)]
     dx: Option<f64>,
+    /// Start from the last snapshot of the run in DIR, with its own
+    /// case.ron (CASE is then not used), so that the timed steps are those
+    /// of a flowing state rather than the case's first steps at rest.
+    #[arg(long, value_name = "DIR", conflicts_with = "dx")]
+    from: Option<PathBuf>,
     /// Override any case field, as for `run`.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     set: Vec<String>,
@@ -258,7 +263,7 @@ where
         Command::Bench(args) => {
             let case = resolve(&CaseArgs {
                 case: Some(args.case),
-                resume: None,
+                resume: args.from.clone(),
                 dx: args.dx,
                 t_end: None,
                 set: args.set,
@@ -284,7 +289,9 @@ where
             for _ in 0..args.repeat {
                 for &threads in &pools {
                     for attempt in 0..=bench::RETRIES {
-                        let result = in_pool(threads, || bench::bench(&case, args.steps))?;
+                        let result = in_pool(threads, || {
+                            bench::bench(&case, args.from.as_deref(), args.steps)
+                        })?;
                         print!("{}", bench::format_bench(&result));
                         if attempt < bench::RETRIES && bench::too_stolen(&result, limit) {
                             println!("(set aside: more stolen than --max-stolen; taken again)");

@@ -192,14 +192,7 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     let Some(&last) = indices.last() else {
         anyhow::bail!("nothing to resume: {} has no snapshots", snap_dir.display());
     };
-    let built = build(case)?;
-    let (mut solver, mut flume) = (built.solver, built.flume);
-    let names: Vec<String> = case.bodies.iter().map(|b| b.name.clone()).collect();
-    let restart = read_restart(&snap_dir.join(snapshot_name(last)), &names)?;
-    *solver.particles_mut() = restart.fluid;
-    solver.set_clock(restart.clock);
-    solver.set_accelerations(restart.last_accel);
-    flume.bodies.restore(restart.clock.time, &restart.bodies);
+    let (solver, flume) = restored(case, &snap_dir, last)?;
     let n_total = solver.particles().len() + flume.bodies.particles().len();
     let mut entries = Vec::with_capacity(indices.len());
     for &k in &indices {
@@ -211,7 +204,7 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
         });
     }
     // Keep the probe rows up to the snapshot, then append.
-    let t = restart.clock.time;
+    let t = solver.clock().time;
     let probe_path = dir.join("probes.csv");
     probes::keep_rows_up_to(&probe_path, t)?;
     let probe_file = BufWriter::new(std::fs::OpenOptions::new().append(true).open(&probe_path)?);
@@ -228,6 +221,32 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
         next_probe,
         earlier: earlier_totals(dir),
     })
+}
+
+/// `case` built and put in the state of snapshot `index` in `snap_dir`:
+/// the fluid particles, the clock, Eq. 17's remembered accelerations and
+/// the bodies' states, so that stepping on gives the run's own steps bit
+/// for bit.
+pub(crate) fn restored(case: &Case, snap_dir: &Path, index: usize) -> Result<(Solver, Flume)> {
+    let built = build(case)?;
+    let (mut solver, mut flume) = (built.solver, built.flume);
+    let names: Vec<String> = case.bodies.iter().map(|b| b.name.clone()).collect();
+    let restart = read_restart(&snap_dir.join(snapshot_name(index)), &names)?;
+    *solver.particles_mut() = restart.fluid;
+    solver.set_clock(restart.clock);
+    solver.set_accelerations(restart.last_accel);
+    flume.bodies.restore(restart.clock.time, &restart.bodies);
+    Ok((solver, flume))
+}
+
+/// The last complete snapshot of the run in `dir`, restored as by
+/// [`restored`].
+pub(crate) fn restored_last(case: &Case, dir: &Path) -> Result<(Solver, Flume)> {
+    let snap_dir = dir.join("snapshots");
+    let Some(&last) = snapshot_indices(&snap_dir).last() else {
+        anyhow::bail!("{} has no snapshots to start from", snap_dir.display());
+    };
+    restored(case, &snap_dir, last)
 }
 
 /// The totals of the invocations before a resume, from the `summary.json`
