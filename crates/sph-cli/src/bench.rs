@@ -63,6 +63,8 @@ pub struct BenchResult {
 /// What [`time_steps`] measured.
 #[derive(Debug, Clone, Copy)]
 pub struct Timed {
+    /// The simulated time the timed steps started from (after the warm-up).
+    pub start_time: f64,
     /// Rate evaluations.
     pub evaluations: u64,
     /// Wall seconds.
@@ -84,6 +86,7 @@ pub fn time_steps(
     for _ in 0..warm_up {
         solver.step(coupling).context("warm-up step")?;
     }
+    let start_time = solver.clock().time;
     let (before, phases_before) = (solver.clock().evaluations, solver.phase_times());
     let start = Instant::now();
     let (stepped, stolen_share) = stolen_time::around(|| {
@@ -91,6 +94,7 @@ pub fn time_steps(
     });
     stepped?;
     Ok(Timed {
+        start_time,
         evaluations: solver.clock().evaluations - before,
         wall_seconds: start.elapsed().as_secs_f64(),
         phases: solver.phase_times().since(&phases_before),
@@ -109,12 +113,10 @@ pub fn bench(case: &Case, from: Option<&Path>, steps: u64) -> Result<BenchResult
             (built.solver, built.flume)
         }
     };
-    for _ in 0..WARM_UP {
-        solver.step(&mut flume).context("warm-up step")?;
-    }
-    let start_time = solver.clock().time;
-    let (timed, core_probes) = core_probe::around(|| time_steps(&mut solver, &mut flume, 0, steps));
+    let (timed, core_probes) =
+        core_probe::around(|| time_steps(&mut solver, &mut flume, WARM_UP, steps));
     let Timed {
+        start_time,
         evaluations,
         wall_seconds,
         phases,
