@@ -2,11 +2,14 @@
 //! Markdown table row. Driven by `validation/bodies.sh`.
 //!
 //! ```text
-//! bodies_validation dam-break A_OVER_DX unmodified|modified
+//! bodies_validation dam-break A_OVER_DX unmodified|modified [gather|each-pair-once]
 //! ```
+//!
+//! The pair loop defaults to the gather.
 
 use sph_bodies::ForceLaw;
 use sph_bodies::scenes::DamBreak;
+use sph_fluid::PairLoop;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -21,10 +24,15 @@ fn martin_moyce() -> Vec<(f64, f64)> {
         .collect()
 }
 
+const USAGE: &str =
+    "usage: bodies_validation dam-break A_OVER_DX unmodified|modified [gather|each-pair-once]";
+
 fn run(args: &[String]) -> Result<(), String> {
     let started = Instant::now();
-    let [kind, res, law] = args else {
-        return Err("usage: bodies_validation dam-break A_OVER_DX unmodified|modified".into());
+    let (kind, res, law, pair_loop) = match args {
+        [kind, res, law] => (kind, res, law, "gather"),
+        [kind, res, law, pair_loop] => (kind, res, law, pair_loop.as_str()),
+        _ => return Err(USAGE.into()),
     };
     if kind != "dam-break" {
         return Err(format!("unknown run `{kind}`"));
@@ -32,10 +40,15 @@ fn run(args: &[String]) -> Result<(), String> {
     let resolution: usize = res
         .parse()
         .map_err(|_| format!("A_OVER_DX = {res:?} is not a whole number"))?;
-    let law = match law.as_str() {
+    let law_kind = match law.as_str() {
         "unmodified" => ForceLaw::Unmodified,
         "modified" => ForceLaw::modified(1.10),
         other => return Err(format!("unknown force law `{other}`")),
+    };
+    let pair_loop_kind = match pair_loop {
+        "gather" => PairLoop::Gather,
+        "each-pair-once" => PairLoop::EachPairOnce,
+        other => return Err(format!("unknown pair loop `{other}`")),
     };
     let reference: Vec<(f64, f64)> = martin_moyce()
         .into_iter()
@@ -45,7 +58,8 @@ fn run(args: &[String]) -> Result<(), String> {
     let result = DamBreak {
         a: 0.1,
         resolution,
-        law,
+        law: law_kind,
+        pair_loop: pair_loop_kind,
     }
     .run(t_end)
     .map_err(|e| e.to_string())?;
@@ -59,8 +73,7 @@ fn run(args: &[String]) -> Result<(), String> {
         .map(|e| format!("{:+.1}%", 100.0 * e))
         .collect();
     println!(
-        "| {resolution} | {} | {} | {:.1}% | {} | {:.0} |",
-        args[2],
+        "| {resolution} | {law} | {pair_loop} | {} | {:.1}% | {} | {:.0} |",
         cells.join(" | "),
         100.0 * mean,
         result.steps,

@@ -4,7 +4,7 @@
 use crate::{Bodies, BodyError, BodySpec, BoundarySettings, ForceLaw, Shape, lattice_in_box};
 use glam::DVec2;
 use sph_fluid::kernels::GridBox;
-use sph_fluid::{FluidError, FluidSettings, Particles, Solver, Tait};
+use sph_fluid::{FluidError, FluidSettings, PairLoop, Particles, Solver, Tait};
 use thiserror::Error;
 
 /// Either layer's error, for set-ups that build both.
@@ -60,6 +60,11 @@ pub struct DamBreak {
     pub resolution: usize,
     /// Force law of the tank.
     pub law: ForceLaw,
+    /// How the fluid's pair terms are summed. The two loops give the same
+    /// sums but for rounding. `EachPairOnce` is the gather when the
+    /// particles make fewer than four blocks of 256 (`rates_pair_once.rs`),
+    /// as at `a/dx = 20` (800 particles).
+    pub pair_loop: PairLoop,
 }
 
 /// The surge front and the extent of the fluid over a dam-break run.
@@ -91,6 +96,7 @@ impl DamBreak {
         let settings = FluidSettings {
             dx,
             c0: 10.0 * (2.0 * g * 2.0 * a).sqrt(),
+            pair_loop: self.pair_loop,
             ..FluidSettings::default()
         };
         let particles = hydrostatic_block(
