@@ -63,11 +63,7 @@ fn run(args: &[String]) -> Result<(), String> {
     }
     .run(t_end)
     .map_err(|e| e.to_string())?;
-    let errors: Vec<f64> = reference
-        .iter()
-        .map(|&(t, z)| (result.front_at(t) - z) / z)
-        .collect();
-    let mean = errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64;
+    let (errors, mean) = result.front_errors(&reference);
     let cells: Vec<String> = errors
         .iter()
         .map(|e| format!("{:+.1}%", 100.0 * e))

@@ -138,6 +138,17 @@ impl DamBreak {
 }
 
 impl DamBreakResult {
+    /// `(Z(T) − Z_ref) / Z_ref` at each `(T, Z_ref)` of `reference`, and
+    /// the mean of their magnitudes (0 for no points).
+    pub fn front_errors(&self, reference: &[(f64, f64)]) -> (Vec<f64>, f64) {
+        let errors: Vec<f64> = reference
+            .iter()
+            .map(|&(t, z)| (self.front_at(t) - z) / z)
+            .collect();
+        let mean = errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len().max(1) as f64;
+        (errors, mean)
+    }
+
     /// `Z` at `T`, interpolated linearly between steps.
     pub fn front_at(&self, t: f64) -> f64 {
         let s = &self.front;

@@ -36,11 +36,7 @@ fn reference() -> Vec<(f64, f64)> {
 fn run_and_check(name: &str, case: DamBreak) -> DamBreakResult {
     let reference = reference();
     let run = case.run(reference.last().unwrap().0).unwrap();
-    let errors: Vec<f64> = reference
-        .iter()
-        .map(|&(t, z)| (run.front_at(t) - z) / z)
-        .collect();
-    let mean = errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64;
+    let (errors, mean) = run.front_errors(&reference);
     let listed: Vec<String> = errors
         .iter()
         .map(|e| format!("{:+.1}%", 100.0 * e))
