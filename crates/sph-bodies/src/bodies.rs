@@ -1,6 +1,7 @@
 //! Walls and bodies as one coupling to the fluid: the forces of Eq. 13–18 at
 //! every stage, and the rigid-body ODEs of Eq. 11–12 in the same RK4 stages.
 
+use crate::alpha_rule::{design_draught, hull_alpha};
 use crate::boundary::{BoundaryParticles, rotate};
 use crate::force_law::{
     BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, Unmodified, pressure_wall_layers,
@@ -271,7 +272,7 @@ pub struct Bodies {
     loads: Vec<(DVec2, f64)>,
     /// `s_i` of the consistent Eq. 17 per fluid particle (a kept buffer,
     /// zero between evaluations).
-    inertia_weights: Vec<f64>,
+    inertia_weights: Vec<(f64, DVec2)>,
 }
 
 impl Bodies {
@@ -313,15 +314,6 @@ impl Bodies {
                 });
             }
             if spec.force_law == ForceLaw::Pressure {
-                if spec.dof.is_dynamic() {
-                    return Err(BodyError::InvalidBody {
-                        body: spec.name,
-                        reason: "the Pressure force law is for walls that do not accelerate \
-                                 (fixed, prescribed or sliding); a moving body needs Unmodified \
-                                 or Modified"
-                            .into(),
-                    });
-                }
                 let needed = pressure_wall_layers(fluid.h_over_dx);
                 if spec.layers < needed {
                     return Err(BodyError::InvalidBody {
@@ -335,7 +327,24 @@ impl Bodies {
                     });
                 }
             }
-            alphas.push(spec.alpha.unwrap_or(settings.alpha));
+            alphas.push(spec.alpha.unwrap_or_else(|| {
+                // A floating body left without α gets the rule of
+                // alpha_rule.rs: g T over the lattice sum of Eq. 14.
+                // (Not without gravity, where nothing floats.)
+                let g = fluid.gravity.length();
+                let draught = (spec.dof.is_dynamic() && g > 0.0)
+                    .then(|| design_draught(&spec.shape, spec.mass, fluid.rho0))
+                    .flatten();
+                match draught {
+                    Some(t) => hull_alpha(
+                        g,
+                        t,
+                        settings.repulsion_h_over_dx.unwrap_or(fluid.h_over_dx),
+                        settings.beta,
+                    ),
+                    None => settings.alpha,
+                }
+            }));
             if spec.dof.is_dynamic() && !(spec.mass.is_finite() && spec.mass > 0.0) {
                 return Err(BodyError::InvalidBody {
                     body: spec.name,
@@ -426,6 +435,12 @@ impl Bodies {
         &self.particles
     }
 
+    /// Each body's `α` of Eq. 14, in case order: the case's, or for a
+    /// floating body left without one the rule of `alpha_rule.rs`.
+    pub fn alphas(&self) -> &[f64] {
+        &self.alphas
+    }
+
     /// The boundary settings.
     pub fn settings(&self) -> &BoundarySettings {
         &self.settings
@@ -443,6 +458,17 @@ impl Bodies {
         }
         self.place_prescribed(t);
         self.place_particles();
+    }
+
+    /// Restores each body's last-evaluation acceleration
+    /// ([`RigidBody::last_acceleration`], in case order) with a saved state,
+    /// so that the next evaluation reads what it would have read.
+    pub fn set_last_accelerations(&mut self, accels: &[(DVec2, f64)]) {
+        for (body, &a) in self.bodies.iter_mut().zip(accels) {
+            if body.dof.is_dynamic() {
+                body.last_acceleration = a;
+            }
+        }
     }
 
     /// Total linear momentum of the dynamic bodies, `Σ M V_g`.
@@ -544,13 +570,18 @@ impl Bodies {
                     stage,
                     a_fluid,
                 ),
-                ForceLaw::Modified { phi, acceleration } => {
+                ForceLaw::ModifiedAsPrinted { phi, acceleration }
+                | ForceLaw::ModifiedRelative { phi, acceleration } => {
                     let law = Modified {
                         alpha,
                         phi,
                         beta,
                         dx,
                         body_force: g,
+                        relative: matches!(
+                            self.bodies[chunk.body].force_law,
+                            ForceLaw::ModifiedRelative { .. }
+                        ),
                     };
                     match acceleration {
                         Eq17Acceleration::Lagged => {
@@ -587,9 +618,7 @@ impl Bodies {
         let tait = Tait::new(s.rho0, s.c0, s.gamma);
         let p_bg = s.background_pressure;
         let sp = &self.particles;
-        // Eq. 27's g − a_w, with the translation of a prescribed wall (its
-        // rotation, if any, is left out).
-        let body_force = self.gravity - self.bodies[chunk.body].wall_acceleration(stage.time);
+        let body = &self.bodies[chunk.body];
         chunk.forces.clear();
         chunk.on_fluid.clear();
         chunk.inertia.clear();
@@ -600,6 +629,9 @@ impl Bodies {
             .then_some(&chunk.neighbours);
         for (k, b) in range.clone().enumerate() {
             let (x_b, u_b) = (sp.pos[b], sp.vel[b]);
+            // Eq. 27's g − a_w: a prescribed wall's translation (its
+            // rotation, if any, left out), a floating body's last evaluation.
+            let body_force = self.gravity - body.point_acceleration(x_b, stage.time);
             let near = &mut chunk.scratch;
             near.clear();
             let p_b = extrapolated_pressure(
@@ -663,11 +695,11 @@ impl Bodies {
             .with_max_len(1)
             .filter(|c| self.bodies[c.body].force_law == ForceLaw::Pressure)
             .map(|chunk| {
-                let body_force =
-                    self.gravity - self.bodies[chunk.body].wall_acceleration(stage.time);
+                let body = &self.bodies[chunk.body];
                 let mut part = Vec::new();
                 for b in chunk.range.clone() {
                     let first = part.len();
+                    let body_force = self.gravity - body.point_acceleration(sp.pos[b], stage.time);
                     let p_b = extrapolated_pressure(
                         &kernel,
                         stage,
@@ -732,6 +764,9 @@ impl Bodies {
         let support = kernel.support_radius();
         let rho0 = stage.settings.rho0;
         let sp = &self.particles;
+        let body = &self.bodies[chunk.body];
+        // Only the relative form of Eq. 17 reads the solid's acceleration.
+        let relative = matches!(body.force_law, ForceLaw::ModifiedRelative { .. });
         chunk.forces.clear();
         chunk.on_fluid.clear();
         chunk.inertia.clear();
@@ -765,6 +800,12 @@ impl Bodies {
                 forces.push(force);
                 continue;
             }
+            let law = if relative {
+                law.at_solid(body.point_acceleration(x_b, stage.time))
+            } else {
+                law
+            };
+            let reference = law.inertia_reference();
             let side = SolidSide {
                 kernel,
                 k1d,
@@ -782,6 +823,7 @@ impl Bodies {
                         b: (b - range.start) as u32,
                         i,
                         q: s.q,
+                        reference,
                     });
                 }
             });
@@ -888,6 +930,9 @@ impl Coupling for Bodies {
             let (accel, alpha) = body.accelerations(self.gravity);
             let s = body.state;
             dy.copy_from_slice(&[s.vel.x, s.vel.y, s.omega, accel.x, accel.y, alpha]);
+        }
+        for body in self.bodies.iter_mut().filter(|b| b.dof.is_dynamic()) {
+            body.last_acceleration = body.accelerations(self.gravity);
         }
         Ok(())
     }

@@ -117,6 +117,11 @@ pub struct RigidBody {
     pub step_force: DVec2,
     /// The same weighted mean of the torque.
     pub step_torque: f64,
+    /// The acceleration of the centre of gravity and the angular
+    /// acceleration at the last evaluation (zero before the first), masked
+    /// to the degrees of freedom: what the relative form of Eq. 17 and the
+    /// `Pressure` law's extrapolation read as the body's acceleration.
+    pub last_acceleration: (DVec2, f64),
     stage_force: DVec2,
     stage_torque: f64,
 }
@@ -138,6 +143,20 @@ impl RigidBody {
 }
 
 impl RigidBody {
+    /// The acceleration of the body's material point at `x` at time `t`:
+    /// a prescribed body's translation ([`RigidBody::wall_acceleration`]),
+    /// zero for fixed and sliding walls, and for a body the fluid moves its
+    /// last evaluation's `a_g + α × r − ω² r` with `r = x − x_g`.
+    pub fn point_acceleration(&self, x: DVec2, t: f64) -> DVec2 {
+        if self.dof.is_dynamic() {
+            let (a_g, alpha) = self.last_acceleration;
+            let arm = x - self.state.cog;
+            a_g + alpha * arm.perp() - self.state.omega * self.state.omega * arm
+        } else {
+            self.wall_acceleration(t)
+        }
+    }
+
     /// A body at rest in `state` owning `particles`.
     pub(crate) fn new(
         name: String,
@@ -161,6 +180,7 @@ impl RigidBody {
             fluid_torque: 0.0,
             step_force: DVec2::ZERO,
             step_torque: 0.0,
+            last_acceleration: (DVec2::ZERO, 0.0),
             stage_force: DVec2::ZERO,
             stage_torque: 0.0,
         }

@@ -16,8 +16,14 @@ pub const GAP_FLOOR: f64 = 0.1;
 pub enum ForceLaw {
     /// Monaghan & Kajtar (2009) as the paper writes it, Eq. 14.
     Unmodified,
-    /// The paper's modified force, Eq. 17, with `α_x = φ α_y` (Eq. 18).
-    Modified {
+    /// The paper's modified force exactly as printed, Eq. 17, with
+    /// `α_x = φ α_y` (Eq. 18): the inertial term `(b − a_i) W_bi m_i/ρ_i`
+    /// with `b` gravity. It does not vanish for water at rest: it loads a
+    /// solid with the weight of the water within `2h` of it on every side,
+    /// so floating bodies sit deep (docs/bodies.md). `Modified` in a case
+    /// file is this form.
+    #[serde(alias = "Modified")]
+    ModifiedAsPrinted {
         /// `φ ≥ 1` (1.10 in all the paper's cases).
         phi: f64,
         /// Which fluid acceleration `a_i` Eq. 17's term uses (the previous
@@ -25,10 +31,24 @@ pub enum ForceLaw {
         #[serde(default)]
         acceleration: Eq17Acceleration,
     },
+    /// Not the paper's printed form but its stated intent: Eq. 17 with the
+    /// inertial term written in the solid particle's frame and only its
+    /// relative part kept, `(a_b − a_i) W_bi m_i/ρ_i` with `a_b` the solid
+    /// particle's acceleration ([`inertial_term_eq17_lanes`] with `a_b` for
+    /// `b`). Zero for water at rest beside a resting solid, so statics are
+    /// Eq. 14's; a pair force, so momentum is kept (docs/bodies.md).
+    ModifiedRelative {
+        /// `φ ≥ 1`, as in [`ForceLaw::ModifiedAsPrinted`].
+        phi: f64,
+        /// Which fluid acceleration `a_i` the term uses.
+        #[serde(default)]
+        acceleration: Eq17Acceleration,
+    },
     /// Not the paper's: dummy particles that carry a pressure extrapolated
     /// from the fluid (Adami et al. 2012, [`crate::wall_pressure`]) and take
-    /// part in the fluid's Eq. 3 and Eq. 4; no repulsion. For walls that do
-    /// not accelerate (fixed or prescribed), with at least
+    /// part in the fluid's Eq. 3 and Eq. 4; no repulsion. For walls and for
+    /// floating bodies (the body's load is then the pressure and viscous
+    /// force on its dummy particles), with at least
     /// [`pressure_wall_layers`] rows so that the dummy particles fill the
     /// kernel's support.
     Pressure,
@@ -66,11 +86,37 @@ pub enum Eq17Acceleration {
 }
 
 impl ForceLaw {
-    /// The paper's modified law with `φ` and the lagged `a_i`.
+    /// The paper's modified law as printed, with `φ` and the lagged `a_i`.
     pub fn modified(phi: f64) -> Self {
-        ForceLaw::Modified {
+        ForceLaw::ModifiedAsPrinted {
             phi,
             acceleration: Eq17Acceleration::Lagged,
+        }
+    }
+
+    /// The relative form of the modified law, with `φ` and the lagged `a_i`.
+    pub fn modified_relative(phi: f64) -> Self {
+        ForceLaw::ModifiedRelative {
+            phi,
+            acceleration: Eq17Acceleration::Lagged,
+        }
+    }
+
+    /// A short name for tables and messages.
+    pub fn label(&self) -> &'static str {
+        match self {
+            ForceLaw::Unmodified => "unmodified",
+            ForceLaw::ModifiedAsPrinted {
+                acceleration: Eq17Acceleration::Lagged,
+                ..
+            } => "modified-as-printed",
+            ForceLaw::ModifiedAsPrinted { .. } => "modified-as-printed-consistent",
+            ForceLaw::ModifiedRelative {
+                acceleration: Eq17Acceleration::Lagged,
+                ..
+            } => "modified-relative",
+            ForceLaw::ModifiedRelative { .. } => "modified-relative-consistent",
+            ForceLaw::Pressure => "pressure",
         }
     }
 }
@@ -79,7 +125,9 @@ impl ForceLaw {
     /// Checks `φ ≥ 1`.
     pub fn validate(&self) -> Result<(), String> {
         match *self {
-            ForceLaw::Modified { phi, .. } if !(phi.is_finite() && phi >= 1.0) => {
+            ForceLaw::ModifiedAsPrinted { phi, .. } | ForceLaw::ModifiedRelative { phi, .. }
+                if !(phi.is_finite() && phi >= 1.0) =>
+            {
                 Err(format!("phi must be finite and at least 1, got {phi}"))
             }
             _ => Ok(()),
@@ -179,7 +227,10 @@ pub fn repulsion_eq14_lanes<T: Lane>(
 }
 
 /// The paper's additional term of Eq. 17, per unit mass of `b`:
-/// `(b − a_i) W_bi m_i/ρ_i`, with `b` the body force per unit mass (gravity).
+/// `(b − a_i) W_bi m_i/ρ_i`, with `b` the body force per unit mass (gravity)
+/// as printed, or the solid particle's acceleration `a_b` in the relative
+/// form ([`ForceLaw::ModifiedRelative`]): `b − a_i = (b − a_b) − (a_i − a_b)`,
+/// and the relative form keeps only the second part.
 #[inline]
 pub fn inertial_term_eq17(body_force: DVec2, pair: &SolidFluidPair) -> DVec2 {
     let (x, y) = inertial_term_eq17_lanes((body_force.x, body_force.y), &pair.into());
@@ -202,15 +253,23 @@ pub fn inertial_term_eq17_lanes<T: Lane>(
 }
 
 /// Eq. 17 solved for the fluid particle's own acceleration: with
-/// `a_i = A_i − s_i (b − a_i)`, where `A_i` is everything else on the
-/// particle and `s_i = Σ_b m_b W_bi/ρ_i` sums the term's weights over the
-/// solid particles near it, `a_i = (A_i − s_i b)/(1 − s_i)`.
+/// `a_i = A_i − Σ_b q_b (b_b − a_i)`, where `A_i` is everything else on the
+/// particle, `q_b = m_b W_bi/ρ_i` and `s_i = Σ_b q_b`,
+/// `a_i = (A_i − s_i b − Σ_b q_b (b_b − b))/(1 − s_i)`. `b` is gravity and
+/// `offset = Σ_b q_b (b_b − b)` is zero for the printed form (every
+/// `b_b = b`); the relative form has `b_b = a_b`, each solid particle's
+/// acceleration.
 ///
 /// `None` when `s_i ≥ 1`, where the equation has no meaningful solution (a
 /// fluid particle inside a solid's lattice; `s_i` is about 0.2 at a wall).
 #[inline]
-pub fn consistent_acceleration(a_rest: DVec2, s: f64, body_force: DVec2) -> Option<DVec2> {
-    (s < 1.0).then(|| (a_rest - s * body_force) / (1.0 - s))
+pub fn consistent_acceleration(
+    a_rest: DVec2,
+    s: f64,
+    body_force: DVec2,
+    offset: DVec2,
+) -> Option<DVec2> {
+    (s < 1.0).then(|| (a_rest - s * body_force - offset) / (1.0 - s))
 }
 
 /// A fluid–solid force law: `f_bi`, the acceleration of solid particle `b`
@@ -221,6 +280,20 @@ pub trait BoundaryForce: Copy + Send + Sync {
     /// [`BoundaryForce::solid_acceleration`], to be added once the fluid's
     /// accelerations are known ([`Eq17Acceleration::Consistent`]).
     const DEFERS_INERTIA: bool = false;
+
+    /// The law at a solid particle that accelerates at `a_b` (the last
+    /// evaluation's). Only the relative form of Eq. 17 reads it.
+    #[inline(always)]
+    fn at_solid(self, _a_b: DVec2) -> Self {
+        self
+    }
+
+    /// The `b` of Eq. 17's `(b − a_i)` that a deferred inertial term uses
+    /// ([`BoundaryForce::DEFERS_INERTIA`]); unused otherwise.
+    #[inline(always)]
+    fn inertia_reference(&self) -> DVec2 {
+        DVec2::ZERO
+    }
 
     /// `f_bi` for one pair.
     #[inline]
@@ -253,7 +326,8 @@ impl BoundaryForce for Unmodified {
     }
 }
 
-/// The paper's modified force, Eq. 17, with `α_x = φ α_y` (Eq. 18).
+/// The paper's modified force, Eq. 17, with `α_x = φ α_y` (Eq. 18), as
+/// printed (`relative: false`) or in its relative form.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Modified {
     /// `α_y`, m²/s².
@@ -264,8 +338,12 @@ pub struct Modified {
     pub beta: f64,
     /// Fluid spacing `dx`.
     pub dx: f64,
-    /// Body force per unit mass `b` (gravity).
+    /// The `b` of `(b − a_i)`: gravity as printed, or the solid
+    /// particle's acceleration in the relative form (set per particle by
+    /// [`BoundaryForce::at_solid`]).
     pub body_force: DVec2,
+    /// The relative form ([`ForceLaw::ModifiedRelative`]).
+    pub relative: bool,
 }
 
 impl Modified {
@@ -286,6 +364,23 @@ impl Modified {
 
 impl BoundaryForce for Modified {
     #[inline(always)]
+    fn at_solid(self, a_b: DVec2) -> Self {
+        if self.relative {
+            Self {
+                body_force: a_b,
+                ..self
+            }
+        } else {
+            self
+        }
+    }
+
+    #[inline(always)]
+    fn inertia_reference(&self) -> DVec2 {
+        self.body_force
+    }
+
+    #[inline(always)]
     fn solid_acceleration_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T) {
         let (rx, ry) = self.repulsion_lanes(pair);
         let (ix, iy) = inertial_term_eq17_lanes((self.body_force.x, self.body_force.y), pair);
@@ -300,6 +395,16 @@ pub struct ModifiedConsistent(pub Modified);
 
 impl BoundaryForce for ModifiedConsistent {
     const DEFERS_INERTIA: bool = true;
+
+    #[inline(always)]
+    fn at_solid(self, a_b: DVec2) -> Self {
+        Self(self.0.at_solid(a_b))
+    }
+
+    #[inline(always)]
+    fn inertia_reference(&self) -> DVec2 {
+        self.0.body_force
+    }
 
     #[inline(always)]
     fn solid_acceleration_lanes<T: Lane>(&self, pair: &SolidFluidLanes<T>) -> (T, T) {
@@ -384,11 +489,53 @@ mod tests {
             beta,
             dx,
             body_force: g,
+            relative: false,
         }
         .solid_acceleration(&p);
         let extra = g * (100.0 * 0.1 / 1000.0);
         assert!((md.x - 1.1 * un.x).abs() < 1e-12 * un.x.abs());
         assert!((md.y - (un.y + extra.y)).abs() < 1e-12 * un.y.abs());
         assert!(ForceLaw::modified(0.9).validate().is_err());
+        assert!(ForceLaw::modified_relative(0.9).validate().is_err());
+    }
+
+    /// The relative form is the printed one less its apparent-weight part:
+    /// `(b − a_i) − (a_b − a_i) = b − a_b` times `W_bi m_i/ρ_i`, exactly; it
+    /// vanishes for water that moves with the solid (at rest beside a resting
+    /// wall, or accelerating with an accelerating one), where the printed
+    /// form still loads the solid with `b W_bi m_i/ρ_i`.
+    #[test]
+    fn the_relative_form_drops_the_apparent_weight() {
+        let g = DVec2::new(0.0, -9.81);
+        let law = |relative| Modified {
+            alpha: 5.0,
+            phi: 1.1,
+            beta: 2.0,
+            dx: 0.01,
+            body_force: g,
+            relative,
+        };
+        let a_b = DVec2::new(0.7, -2.0);
+        let printed = law(false).at_solid(a_b);
+        let relative = law(true).at_solid(a_b);
+        assert_eq!(printed.body_force, g, "the printed form ignores a_b");
+        let mut p = pair_at(DVec2::new(0.006, 0.008));
+        p.a_i = DVec2::new(-3.0, 4.0);
+        let s = p.w * p.m_i / p.rho_i;
+        let diff = printed.solid_acceleration(&p) - relative.solid_acceleration(&p);
+        let want = (g - a_b) * s;
+        assert!(
+            (diff - want).length() < 1e-12 * want.length(),
+            "{diff} {want}"
+        );
+        // Water moving with the solid: only the repulsion is left.
+        p.a_i = a_b;
+        let rest = relative.solid_acceleration(&p) - relative.repulsion(&p);
+        assert!(rest.length() < 1e-15, "{rest}");
+        assert_eq!(relative.inertia_reference(), a_b);
+        assert_eq!(
+            ModifiedConsistent(relative).at_solid(g).inertia_reference(),
+            g
+        );
     }
 }

@@ -37,6 +37,45 @@ pub enum Shape {
         /// The vertices in order (either orientation).
         vertices: Vec<DVec2>,
     },
+    /// A rectangle whose two bottom corners are quarter circles of radius
+    /// `bilge_radius` (a round-bilge hull section); 0 is a [`Shape::Box`].
+    RoundBilge {
+        /// Lower-left corner of the enclosing rectangle.
+        min: DVec2,
+        /// Upper-right corner.
+        max: DVec2,
+        /// Bilge radius, m, at most half the width and the height.
+        bilge_radius: f64,
+    },
+}
+
+/// Segments per quarter circle of a [`Shape::RoundBilge`] outline.
+const BILGE_SEGMENTS: usize = 12;
+
+/// The outline of a [`Shape::RoundBilge`], anticlockwise from the keel's
+/// left end; a plain rectangle's four corners when `r` is 0.
+fn round_bilge_outline(min: DVec2, max: DVec2, r: f64) -> Vec<DVec2> {
+    if r <= 0.0 {
+        return vec![min, DVec2::new(max.x, min.y), max, DVec2::new(min.x, max.y)];
+    }
+    let arc = |centre: DVec2, from: f64| {
+        (0..=BILGE_SEGMENTS).map(move |k| {
+            let a = from + 0.5 * std::f64::consts::PI * k as f64 / BILGE_SEGMENTS as f64;
+            centre + r * DVec2::new(a.cos(), a.sin())
+        })
+    };
+    let half_pi = 0.5 * std::f64::consts::PI;
+    let mut v: Vec<DVec2> = arc(DVec2::new(max.x - r, min.y + r), -half_pi).collect();
+    v.push(max);
+    v.push(DVec2::new(min.x, max.y));
+    v.extend(arc(DVec2::new(min.x + r, min.y + r), std::f64::consts::PI));
+    // Where the radius takes the whole height or width, the arcs' ends meet
+    // the corners or each other; keep each point once.
+    v.dedup_by(|a, b| (*a - *b).length() < 1e-12);
+    if v.len() > 1 && (v[0] - v[v.len() - 1]).length() < 1e-12 {
+        v.pop();
+    }
+    v
 }
 
 impl Shape {
@@ -71,6 +110,11 @@ impl Shape {
                 (v, true)
             }
             Shape::Polygon { vertices } => (vertices.clone(), true),
+            Shape::RoundBilge {
+                min,
+                max,
+                bilge_radius,
+            } => (round_bilge_outline(*min, *max, *bilge_radius), true),
         }
     }
 
@@ -106,6 +150,21 @@ impl Shape {
             } if !(*width > 0.0 && (0.0..90.0).contains(deadrise_deg)) => Err(format!(
                 "width {width} must be positive and deadrise {deadrise_deg}° in [0°, 90°)"
             )),
+            Shape::RoundBilge {
+                min,
+                max,
+                bilge_radius,
+            } if !(max.x > min.x
+                && max.y > min.y
+                && *bilge_radius >= 0.0
+                && *bilge_radius <= 0.5 * (max.x - min.x)
+                && *bilge_radius <= max.y - min.y) =>
+            {
+                Err(format!(
+                    "max {max} must exceed min {min} in both x and y, and bilge_radius \
+                     {bilge_radius} lie in [0, min(width/2, height)]"
+                ))
+            }
             _ => Ok(()),
         }
     }
@@ -124,6 +183,18 @@ impl Shape {
         let (v, closed) = self.outline();
         if !closed || inset == 0.0 {
             return polyline_points(&v, closed, ds);
+        }
+        if let Shape::RoundBilge {
+            min,
+            max,
+            bilge_radius,
+        } = self
+        {
+            // Exact: the bilges' arcs stay concentric, and an inset deeper
+            // than the radius meets in a sharp corner (a mitre would fold).
+            let d = DVec2::splat(inset);
+            let r = (bilge_radius - inset).max(0.0);
+            return polyline_points(&round_bilge_outline(*min + d, *max - d, r), true, ds);
         }
         polyline_points(&offset_polygon(&v, inset), true, ds)
     }
@@ -337,6 +408,43 @@ mod tests {
             "{out:?}"
         );
         assert!((out[3] - DVec2::new(1.1, 1.0)).length() < 1e-12, "{out:?}");
+    }
+
+    /// The round-bilge outline has the area `B H − 2 r² (1 − π/4)` (to the
+    /// polygon's chords, 1e-3 relative at 12 segments a quarter), every
+    /// outline point on it, and insets that stay inside it and meet in a
+    /// sharp corner once they are deeper than the radius.
+    #[test]
+    fn round_bilge_has_its_area_and_nested_insets() {
+        let (min, max, r) = (DVec2::new(1.0, 0.2), DVec2::new(1.3, 0.35), 0.03);
+        let hull = Shape::RoundBilge {
+            min,
+            max,
+            bilge_radius: r,
+        };
+        hull.validate().unwrap();
+        let (area, c) = hull.area_centroid().unwrap();
+        let exact = 0.3 * 0.15 - 2.0 * r * r * (1.0 - std::f64::consts::FRAC_PI_4);
+        assert_relative_eq!(area, exact, max_relative = 1e-3);
+        assert_relative_eq!(c.x, 1.15, max_relative = 1e-12);
+        for depth in [0.005, 0.015, 0.025, 0.035] {
+            let pts = hull.inset_points(depth, 0.005);
+            assert!(pts.iter().all(|p| hull.contains(*p)), "{depth}");
+            let lowest = pts.iter().map(|p| p.y).fold(f64::MAX, f64::min);
+            assert_relative_eq!(lowest, min.y + depth, max_relative = 1e-12);
+        }
+        let sharp = Shape::RoundBilge {
+            min,
+            max,
+            bilge_radius: 0.0,
+        };
+        assert_eq!(sharp.outline().0.len(), 4);
+        let too_round = Shape::RoundBilge {
+            min,
+            max,
+            bilge_radius: 0.2,
+        };
+        assert!(too_round.validate().is_err());
     }
 
     #[test]

@@ -382,6 +382,7 @@ mod tests {
             beta: 2.0,
             dx: 0.01,
             body_force: DVec2::new(0.0, -9.81),
+            relative: false,
         };
         let unmodified = Unmodified {
             alpha: 9.81,

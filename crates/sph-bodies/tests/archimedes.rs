@@ -38,7 +38,8 @@ fn mean_level(pos: &[DVec2]) -> f64 {
 }
 
 /// Tolerance 3% of the draft (1.5 mm, 0.15 dx), the figure, for the
-/// unmodified law (measured +0.9%). The modified law's extra term of Eq. 17,
+/// unmodified law (measured +0.9%) and the relative form of Eq. 17, whose
+/// added term vanishes at rest. The modified law's extra term of Eq. 17,
 /// `(g − a_i) W_bi m_i/ρ_i`, loads the hull with the weight of the water
 /// within 2h *below* it as well as beside it, so the box floats deeper:
 /// measured +7.3%. It is held to 10% so that a change shows, and the
@@ -47,7 +48,8 @@ fn mean_level(pos: &[DVec2]) -> f64 {
 fn floating_box_settles_at_the_archimedes_draft() {
     let mass = DENSITY * B * HEIGHT;
     let draft = mass / (1000.0 * B);
-    for (name, law) in laws() {
+    let relative = ("modified-relative", ForceLaw::modified_relative(1.10));
+    for (name, law) in laws().into_iter().chain([relative]) {
         let settings = FluidSettings {
             dx: DX,
             c0: 20.0,
@@ -109,7 +111,8 @@ fn floating_box_settles_at_the_archimedes_draft() {
         );
         let tolerance = match law {
             ForceLaw::Unmodified => 0.03,
-            ForceLaw::Modified { .. } => 0.10,
+            ForceLaw::ModifiedAsPrinted { .. } => 0.10,
+            ForceLaw::ModifiedRelative { .. } => 0.03,
             ForceLaw::Pressure => unreachable!("a floating body cannot have Pressure walls"),
         };
         assert!(

@@ -79,7 +79,18 @@ fn prescribed_motion_moves_particles_exactly() {
 #[test]
 fn free_body_and_fluid_conserve_momentum() {
     for integrator in [IntegratorKind::Rk4, IntegratorKind::Symplectic] {
-        for (law_name, law) in laws() {
+        let more = [
+            ("modified-relative", ForceLaw::modified_relative(1.1)),
+            (
+                "modified-relative-consistent",
+                ForceLaw::ModifiedRelative {
+                    phi: 1.1,
+                    acceleration: sph_bodies::force_law::Eq17Acceleration::Consistent,
+                },
+            ),
+            ("pressure", ForceLaw::Pressure),
+        ];
+        for (law_name, law) in laws().into_iter().chain(more) {
             free_body_and_fluid_conserve_momentum_with(
                 integrator,
                 &format!("{integrator:?}, {law_name}"),
@@ -113,6 +124,14 @@ fn free_body_and_fluid_conserve_momentum_with(
             inertia: 3.0 * (0.1f64.powi(2) + 0.06f64.powi(2)) / 12.0,
             velocity: DVec2::new(0.4, -0.3),
             omega: 2.0,
+            // Dummy particles that carry the fluid's pressure fill the
+            // kernel's support with three rows inside the hull.
+            surface: if law == ForceLaw::Pressure {
+                sph_bodies::Surface::SolidInside
+            } else {
+                sph_bodies::Surface::OnOutline
+            },
+            layers: if law == ForceLaw::Pressure { 3 } else { 1 },
             ..BodySpec::wall("box", shape.clone(), law)
         };
         let pos: Vec<DVec2> = lattice_in_box(DVec2::ZERO, DVec2::splat(0.4), 0.01)

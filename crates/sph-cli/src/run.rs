@@ -236,6 +236,7 @@ pub(crate) fn restored(case: &Case, snap_dir: &Path, index: usize) -> Result<(So
     solver.set_clock(restart.clock);
     solver.set_accelerations(restart.last_accel);
     flume.bodies.restore(restart.clock.time, &restart.bodies);
+    flume.bodies.set_last_accelerations(&restart.body_accel);
     Ok((solver, flume))
 }
 

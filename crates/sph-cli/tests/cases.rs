@@ -156,9 +156,12 @@ fn pressure_walls_need_rows_to_fill_the_kernel_and_no_dynamics() {
         "surface: SolidOutside),",
         "surface: SolidOutside),\n        (name: \"box\", shape: Box(min: (0.15, 0.25), max: (0.25, 0.3)), motion: Heave, mass: 1.0, force_law: Pressure, surface: SolidInside, layers: 3),",
     );
-    let e = error_of(&floating);
+    // A floating body may carry the fluid's pressure too, with the same
+    // rows as a wall: 2 rows are refused, 3 (h = 1.33 dx) accepted.
+    parse_case(&floating, Path::new("good.ron")).unwrap();
+    let e = error_of(&floating.replace("SolidInside, layers: 3", "SolidInside, layers: 2"));
     assert!(
-        e.contains("bodies[1].force_law") && e.contains("do not accelerate"),
+        e.contains("bodies[1].layers") && e.contains("at least 3"),
         "{e}"
     );
 }
@@ -232,8 +235,22 @@ fn the_modified_laws_acceleration_is_a_case_field() {
     assert_eq!(law_of(&with("Modified(phi: 1.2)")), ForceLaw::modified(1.2));
     assert_eq!(
         law_of(&with("Modified(phi: 1.2, acceleration: Consistent)")),
-        ForceLaw::Modified {
+        ForceLaw::ModifiedAsPrinted {
             phi: 1.2,
+            acceleration: Eq17Acceleration::Consistent
+        }
+    );
+    // `Modified` is the printed form's old name; both read the same.
+    assert_eq!(
+        law_of(&with("ModifiedAsPrinted(phi: 1.2)")),
+        ForceLaw::modified(1.2)
+    );
+    assert_eq!(
+        law_of(&with(
+            "ModifiedRelative(phi: 1.1, acceleration: Consistent)"
+        )),
+        ForceLaw::ModifiedRelative {
+            phi: 1.1,
             acceleration: Eq17Acceleration::Consistent
         }
     );

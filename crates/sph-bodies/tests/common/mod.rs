@@ -16,7 +16,7 @@ pub fn laws() -> [(&'static str, ForceLaw); 3] {
         ("modified", ForceLaw::modified(1.10)),
         (
             "modified-consistent",
-            ForceLaw::Modified {
+            ForceLaw::ModifiedAsPrinted {
                 phi: 1.10,
                 acceleration: Eq17Acceleration::Consistent,
             },

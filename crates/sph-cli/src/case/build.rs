@@ -110,14 +110,6 @@ pub fn check(case: &Case) -> Result<(), Problem> {
             return Err((at("layers"), "must be at least 1".into()));
         }
         if b.force_law == ForceLaw::Pressure {
-            if moving {
-                return Err((
-                    at("force_law"),
-                    "Pressure is for walls that do not accelerate (Fixed, Sinusoidal or \
-                     Sliding motion); a free body needs Unmodified or Modified"
-                        .into(),
-                ));
-            }
             let needed = pressure_wall_layers(case.fluid.h_over_dx);
             if b.layers < needed {
                 return Err((

@@ -108,6 +108,11 @@ fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) ->
         scalar(&group, "omega", s.omega)?;
         vector(&group, "force", [b.step_force.x, b.step_force.y])?;
         scalar(&group, "torque", b.step_torque)?;
+        // The last evaluation's acceleration, which the relative form of
+        // Eq. 17 and a floating `Pressure` body read at the next one.
+        let (a, alpha) = b.last_acceleration;
+        vector(&group, "acceleration", [a.x, a.y])?;
+        scalar(&group, "angular_acceleration", alpha)?;
     }
     Ok(())
 }
@@ -121,6 +126,9 @@ pub struct Restart {
     pub bodies: Vec<BodyState>,
     /// The modified law's remembered fluid accelerations.
     pub last_accel: Vec<DVec2>,
+    /// Each body's last-evaluation acceleration and angular acceleration
+    /// (zero where a snapshot predates them).
+    pub body_accel: Vec<(DVec2, f64)>,
     /// The clock at the snapshot.
     pub clock: Clock,
 }
@@ -161,6 +169,7 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
         .collect();
     let bg = file.group("bodies")?;
     let mut bodies = Vec::with_capacity(names.len());
+    let mut body_accel = Vec::with_capacity(names.len());
     for name in names {
         let b = bg
             .group(name)
@@ -175,6 +184,12 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
             vel: v("velocity")?,
             omega: b.attr("omega")?.read_scalar()?,
         });
+        let accel = v("acceleration").unwrap_or(DVec2::ZERO);
+        let alpha = b
+            .attr("angular_acceleration")
+            .and_then(|a| a.read_scalar())
+            .unwrap_or(0.0);
+        body_accel.push((accel, alpha));
     }
     let clock = Clock {
         time: file.attr("time")?.read_scalar()?,
@@ -185,6 +200,7 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
         fluid,
         bodies,
         last_accel,
+        body_accel,
         clock,
     })
 }
