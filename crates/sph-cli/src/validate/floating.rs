@@ -23,6 +23,7 @@ use super::{Runner, Section, Tier, column, read_csv};
 use crate::case::{BodyCase, Case, Domain, Fill, Motion, Probe, SurfaceGauge, TimeCase};
 use anyhow::{Context, Result};
 use glam::DVec2;
+use sph_waves::bodies::force_law::pressure_wall_layers;
 use sph_waves::bodies::{ForceLaw, Shape, Surface};
 use sph_waves::dispersion::wavenumber;
 use sph_waves::sponge::{Side, SpongeLayer, SpongeModel};
@@ -51,8 +52,9 @@ struct Floater {
     dx: (f64, f64),
 }
 
-/// The three bodies, as their case files document them.
-const FLOATERS: [Floater; 3] = [
+/// The paper's three bodies and the round-bilge hull, as their case files
+/// document them.
+const FLOATERS: [Floater; 4] = [
     Floater {
         case: "barge",
         body: "barge",
@@ -92,7 +94,51 @@ const FLOATERS: [Floater; 3] = [
         kg: 0.0,
         dx: (0.01, 0.006),
     },
+    // Free in sway, heave and roll, kicked in heave: the body no parameter
+    // was chosen on (docs/bodies.md). Its bilges make the section
+    // B T − 2 r² (1 − π/4) = 0.029614 m²; the dry heave period uses B.
+    Floater {
+        case: "round-bilge",
+        body: "hull",
+        roll: false,
+        depth: 0.5,
+        beam: 0.3,
+        draft: 0.1,
+        mass: 29.614,
+        inertia: 0.3265,
+        kg: 0.06,
+        dx: (0.0125, 0.01),
+    },
 ];
+
+/// The force laws every body is run with: the paper's two, the relative
+/// form of Eq. 17, and dummy particles with the fluid's pressure. The
+/// consistent-acceleration variants have the same steady states as the
+/// lagged ones (docs/bodies.md), so statics do not tell them apart.
+pub(crate) fn laws() -> [(&'static str, ForceLaw); 4] {
+    [
+        ("modified-as-printed", ForceLaw::modified(1.1)),
+        ("modified-relative", ForceLaw::modified_relative(1.1)),
+        ("unmodified", ForceLaw::Unmodified),
+        ("pressure", ForceLaw::Pressure),
+    ]
+}
+
+/// `body` with `force_law`: the rows that law needs (the case's for
+/// `Pressure`, at least [`pressure_wall_layers`]; the paper's one for the
+/// repulsive laws) and, for a repulsive law, `α` from the rule of
+/// docs/bodies.md unless the case sets it.
+pub(crate) fn with_law(body: BodyCase, force_law: ForceLaw, h_over_dx: f64) -> BodyCase {
+    let layers = match force_law {
+        ForceLaw::Pressure => body.layers.max(pressure_wall_layers(h_over_dx)),
+        _ => 1,
+    };
+    BodyCase {
+        force_law,
+        layers,
+        ..body
+    }
+}
 
 impl Floater {
     /// `GM = KB + BM − KG` of a rectangular section, `KB = D/2`, `BM = B²/(12 D)`.
@@ -130,8 +176,13 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
         .find(|b| b.name == floater.body)
         .cloned()
         .with_context(|| format!("{}: no body `{}`", floater.case, floater.body))?;
-    let Shape::Box { min, max } = body.shape else {
-        anyhow::bail!("{}: body `{}` is not a box", floater.case, floater.body);
+    let (min, max) = match body.shape {
+        Shape::Box { min, max } | Shape::RoundBilge { min, max, .. } => (min, max),
+        _ => anyhow::bail!(
+            "{}: body `{}` is not a box or a round-bilge hull",
+            floater.case,
+            floater.body
+        ),
     };
     let (x_c, d) = (0.5 * (min.x + max.x), floater.depth);
     let keel = d - floater.draft;
@@ -140,15 +191,32 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
     let gap = 0.3;
     let half = 0.5 * floater.beam + gap + sponge;
     let (left, right, top) = (x_c - half, x_c + half, d + 0.25);
-    let mut body = BodyCase {
-        shape: Shape::Box {
-            min: DVec2::new(min.x, min.y + lift),
-            max: DVec2::new(max.x, max.y + lift),
+    let lifted = DVec2::new(0.0, lift);
+    let shape = match body.shape {
+        Shape::RoundBilge { bilge_radius, .. } => Shape::RoundBilge {
+            min: min + lifted,
+            max: max + lifted,
+            bilge_radius,
         },
-        cog: body.cog.map(|c| c + DVec2::new(0.0, lift)),
-        force_law,
-        ..body
+        _ => Shape::Box {
+            min: min + lifted,
+            max: max + lifted,
+        },
     };
+    // The tank's walls as the case's floor (the first body): the flume's
+    // `Pressure` rows, or the paper's repulsive line.
+    let floor = case.bodies.first().cloned();
+    let (wall_law, wall_layers) =
+        floor.map_or((ForceLaw::Unmodified, 1), |f| (f.force_law, f.layers));
+    let mut body = with_law(
+        BodyCase {
+            shape,
+            cog: body.cog.map(|c| c + lifted),
+            ..body
+        },
+        force_law,
+        case.fluid.h_over_dx,
+    );
     // A kick worth a tenth of the draught in heave, or 2° in roll.
     let omega_n = 2.0 * PI / floater.dry_period();
     if floater.roll {
@@ -180,7 +248,7 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
                 ],
             },
             motion: Motion::Fixed,
-            force_law: ForceLaw::Unmodified,
+            force_law: wall_law,
             mass: 0.0,
             inertia: 0.0,
             cog: None,
@@ -188,7 +256,7 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
             omega: 0.0,
             surface: Surface::SolidRight,
             alpha: None,
-            layers: 1,
+            layers: wall_layers,
         },
         body,
     ];
@@ -278,7 +346,7 @@ fn analyse(floater: &Floater, dir: &std::path::Path) -> Result<Analysis> {
     }
 }
 
-/// Runs every body with both force laws and compares.
+/// Runs every body with every force law and compares.
 pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let mut results = Vec::new();
     let mut checks = Vec::new();
@@ -289,10 +357,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             Tier::Quick => f.dx.0,
             Tier::Full => f.dx.1,
         };
-        for (law, force_law) in [
-            ("modified", ForceLaw::modified(1.1)),
-            ("unmodified", ForceLaw::Unmodified),
-        ] {
+        for (law, force_law) in laws() {
             let case = tank(f, runner.case(f.case, dx, &[])?, force_law)?;
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
@@ -308,8 +373,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             checks.push(Check::within(
                 format!("{} ({law}): {what}", f.case),
                 floats,
-                (0.98, 1.02),
-                "the issue's 2%: a body at rest floats at its design draught",
+                (0.99, 1.01),
+                "issue 40's 1%: a body at rest floats at its design draught",
             ));
             checks.push(Check::within(
                 format!("{} ({law}): natural period / dry estimate", f.case),
@@ -353,8 +418,9 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         .collect();
     let mut md = String::from(
         "### Floating bodies in still water (paper Sections 4.3–4.4)\n\n\
-         Each body of `cases/barge.ron`, `breakwater-a.ron` and `breakwater-b.ron` alone in a \
-         still tank with sponges at both ends, kicked (a heave velocity worth 10% of the draught, \
+         Each body of `cases/barge.ron`, `breakwater-a.ron`, `breakwater-b.ron` and \
+         `round-bilge.ron` alone in a still tank with sponges at both ends, in the case's \
+         scheme and with the case floor's walls, kicked (a heave velocity worth 10% of the draught, \
          or a 2° roll) and left to ring down for 8 dry periods. *Floats*: in heave, the mean keel \
          depth below the measured still level over the last 1.5 periods, over the design \
          draught; for the barge, whose heave is held, the mean vertical fluid force over \
@@ -403,6 +469,7 @@ mod tests {
         assert!((FLOATERS[0].dry_period() - 0.52).abs() < 0.005);
         assert!((FLOATERS[1].dry_period() - 0.63).abs() < 0.005);
         assert!((FLOATERS[2].dry_period() - 0.58).abs() < 0.005);
+        assert!((FLOATERS[3].dry_period() - 0.63).abs() < 0.005);
     }
 
     #[test]
@@ -414,9 +481,11 @@ mod tests {
             let t = tank(f, c, ForceLaw::Unmodified).unwrap();
             crate::case::build::check(&t).unwrap();
             let body = t.bodies.iter().find(|b| b.name == f.body).unwrap();
-            let Shape::Box { min, .. } = body.shape else {
+            let (Shape::Box { min, .. } | Shape::RoundBilge { min, .. }) = body.shape else {
                 panic!("not a box")
             };
+            assert_eq!(body.layers, 1, "the paper's single row for a repulsive law");
+            assert_relative_eq!(body.mass, f.mass, epsilon = 1e-12);
             assert_relative_eq!(t.fill[0].max.y - min.y, f.draft, epsilon = 1e-12);
             // `analyse` reads the keel from here.
             assert_relative_eq!(min.y, f.depth - f.draft, epsilon = 1e-12);

@@ -27,7 +27,7 @@ use crate::case::{Case, Probe, SurfaceGauge};
 use crate::wave_analysis::{WaveOptions, WaveReport, analyse};
 use anyhow::{Context, Result};
 use glam::DVec2;
-use sph_waves::bodies::{ForceLaw, Shape};
+use sph_waves::bodies::Shape;
 use sph_waves::dispersion::LinearWave;
 use sph_waves::reflection::least_squares3;
 use std::f64::consts::TAU;
@@ -50,7 +50,7 @@ struct WaveBody {
     paper: &'static [(&'static str, &'static str)],
 }
 
-const BODIES: [WaveBody; 3] = [
+const BODIES: [WaveBody; 4] = [
     WaveBody {
         case: "barge",
         body: "barge",
@@ -90,7 +90,23 @@ const BODIES: [WaveBody; 3] = [
         quick_cuts: &[(0.45, 0.8)],
         paper: &[("PG1 peak pressure", "72% / 171%")],
     },
+    // Not the paper's: free in sway, heave and roll in the barge's flume,
+    // the body no parameter was chosen on. Its heave is reported.
+    WaveBody {
+        case: "round-bilge",
+        body: "hull",
+        roll: false,
+        // The draught is 6 spacings at 1/60 m, 10 at 0.01 m.
+        dx: (Some(1.0 / 60.0), 0.01),
+        quick_cuts: &[],
+        paper: &[],
+    },
 ];
+
+/// Bodies whose hulls should send on at least this share of the incident
+/// energy, `K_r² + K_t²` (issue 40): the barge and the round-bilge hull,
+/// whose rounded or shallow sections shed little.
+const ENERGY_KEPT: (f64, &[&str]) = (0.85, &["barge", "round-bilge"]);
 
 /// Cuts the stretch `x..x + length` out of the flume: everything beyond it
 /// (bodies, gauges, sponges, the fill, the domain's end) moves upstream by
@@ -106,7 +122,7 @@ fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
     let inside = |px: f64| px > x && px < x + length;
     for b in &mut case.bodies {
         let points: Vec<DVec2> = match &b.shape {
-            Shape::Box { min, max } => vec![*min, *max],
+            Shape::Box { min, max } | Shape::RoundBilge { min, max, .. } => vec![*min, *max],
             Shape::Polyline { points } => points.clone(),
             Shape::Polygon { vertices } => vertices.clone(),
             Shape::Wedge { keel, width, .. } => {
@@ -135,6 +151,15 @@ fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
             Shape::Box { min, max } => Shape::Box {
                 min: shift(*min),
                 max: shift(*max),
+            },
+            Shape::RoundBilge {
+                min,
+                max,
+                bilge_radius,
+            } => Shape::RoundBilge {
+                min: shift(*min),
+                max: shift(*max),
+                bilge_radius: *bilge_radius,
             },
             Shape::Polyline { points } => Shape::Polyline {
                 points: points.iter().map(|&p| shift(p)).collect(),
@@ -188,7 +213,7 @@ fn centre(case: &Case, body: &str) -> Result<DVec2> {
         .find(|b| b.name == body)
         .with_context(|| format!("{}: no body `{body}`", case.name))?;
     match b.shape {
-        Shape::Box { min, max } => Ok(0.5 * (min + max)),
+        Shape::Box { min, max } | Shape::RoundBilge { min, max, .. } => Ok(0.5 * (min + max)),
         _ => anyhow::bail!("{}: body `{body}` is not a box", case.name),
     }
 }
@@ -368,9 +393,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let mut checks = Vec::new();
     let mut md = String::from(
         "### Floating bodies in regular waves (paper Sections 4.3–4.4)\n\n\
-         Each body in its flume (`cases/barge.ron`, `breakwater-a.ron`, `breakwater-b.ron`) with \
-         the modified (Eq. 17–18, φ = 1.1) and the unmodified force, and the same flume without \
-         the body. First-harmonic fits over the last periods of each record. *Incident H at the \
+         Each body in its flume (`cases/barge.ron`, `breakwater-a.ron`, `breakwater-b.ron`, \
+         `round-bilge.ron`) with every force law: Eq. 17 as printed and in its relative form \
+         (φ = 1.1), the unmodified force (Eq. 14), and dummy particles with the fluid's pressure, \
+         and the same flume without the body. First-harmonic fits over the last periods of each record. *Incident H at the \
          body*: the run without it, at the body's centre. *RAO*: roll amplitude over the incident \
          wave slope k a_I, or heave amplitude over a_I, with a_I from the run without the body. \
          *Lag*: the motion's phase behind the incident crest at the body's centre (roll positive \
@@ -420,13 +446,11 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
 
         let mut figures = Vec::new();
         let mut series = Vec::new();
-        for (law, force_law) in [
-            ("modified", ForceLaw::modified(1.1)),
-            ("unmodified", ForceLaw::Unmodified),
-        ] {
+        for (law, force_law) in super::floating::laws() {
             let mut case = base.clone();
+            let h_over_dx = case.fluid.h_over_dx;
             for b in case.bodies.iter_mut().filter(|b| b.name == f.body) {
-                b.force_law = force_law;
+                *b = super::floating::with_law(b.clone(), force_law, h_over_dx);
             }
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
@@ -440,6 +464,15 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 "a passive body sends on no more energy than it receives; 10% for the gauges \
                  (each height to about 5%, so its square to 10%)",
             ));
+            if ENERGY_KEPT.1.contains(&f.case) {
+                checks.push(Check::within(
+                    format!("{} ({law}): K_r² + K_t² kept", f.case),
+                    fig.reflection.powi(2) + fig.transmission.powi(2),
+                    (ENERGY_KEPT.0, f64::INFINITY),
+                    "issue 40: a hull that sheds little vorticity loses under 15% of the \
+                     incident energy",
+                ));
+            }
             figures.push((law, fig));
         }
         let band = match tier {
@@ -449,9 +482,9 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                  20% below, 5% above",
             ),
             Tier::Full => (
-                (0.90, 1.05),
-                "the empty flume at dx = 0.01 m loses 5% by 1 L and a little more beyond; 10% \
-                 below, 5% above",
+                (0.97, 1.03),
+                "issue 40's 3%: the flume's scheme (Wendland C2 at h = 2 dx) delivers the wave \
+                 at height",
             ),
         };
         checks.push(Check::within(
