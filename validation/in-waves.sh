@@ -5,8 +5,9 @@
 # unmodified force side by side, and the same flumes without the bodies
 # (`sph-cli validate --suite in-waves`); the report goes into
 # docs/validation.md.
-# Usage: validation/in-waves.sh [quick|full] [CASE...]
-#   CASE  barge, breakwater-a or breakwater-b: only these, in their own
+# Usage: validation/in-waves.sh [quick|full] [CASE...] [--law LAW...]
+#   CASE  barge, breakwater-a, breakwater-b or round-bilge: only these, in their own
 #         section (in-waves-TIER-CASE); the full tier takes hours a case.
+#   LAW   modified-as-printed, modified-relative, unmodified or pressure.
 set -euo pipefail
 exec "$(dirname "$0")/publish-cases" in-waves "${1:-quick}" "${@:2}"

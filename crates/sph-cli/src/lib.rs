@@ -129,6 +129,11 @@ struct ValidateArgs {
     /// published one case at a time.
     #[arg(long = "only", value_name = "CASE")]
     only: Vec<String>,
+    /// Only these force laws of a floating body (repeat the flag), in the
+    /// suites that run each body with every law (floating, in-waves):
+    /// modified-as-printed, modified-relative, unmodified or pressure.
+    #[arg(long = "law", value_name = "LAW")]
+    laws: Vec<String>,
     /// Override a field of every case the suites run, after their own
     /// settings: `--set fluid.kernel=WendlandC2` (repeatable; as for `run`).
     /// Runs made so are reused only by a validation with the same overrides.
@@ -358,6 +363,7 @@ where
                     &suites,
                     &validate::Selection {
                         only: args.only,
+                        laws: args.laws,
                         sets: args.sets,
                     },
                     &out,
@@ -512,6 +518,17 @@ fn check(case: &case::Case) -> Result<()> {
         "particles   {nf} fluid, {nb} boundary in {} bodies",
         bodies.bodies().len()
     );
+    // Each wall's and body's force law, and the α of Eq. 14 a repulsive
+    // one uses (a floating body's from the rule of docs/bodies.md when the
+    // case leaves it unset).
+    for (body, alpha) in bodies.bodies().iter().zip(bodies.alphas()) {
+        let law = body.force_law.label();
+        let stiffness = match body.force_law {
+            sph_waves::bodies::ForceLaw::Pressure => String::new(),
+            _ => format!(", α = {alpha:.4} m²/s²"),
+        };
+        println!("body        {}: {law}{stiffness}", body.name);
+    }
     println!(
         "dx, h       {} m, {:.5} m (h/dx = {})",
         s.dx, h, s.h_over_dx

@@ -357,7 +357,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             Tier::Quick => f.dx.0,
             Tier::Full => f.dx.1,
         };
-        for (law, force_law) in laws() {
+        for (law, force_law) in laws().into_iter().filter(|(l, _)| runner.includes_law(l)) {
             let case = tank(f, runner.case(f.case, dx, &[])?, force_law)?;
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;

@@ -446,7 +446,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
 
         let mut figures = Vec::new();
         let mut series = Vec::new();
-        for (law, force_law) in super::floating::laws() {
+        for (law, force_law) in super::floating::laws()
+            .into_iter()
+            .filter(|(l, _)| runner.includes_law(l))
+        {
             let mut case = base.clone();
             let h_over_dx = case.fluid.h_over_dx;
             for b in case.bodies.iter_mut().filter(|b| b.name == f.body) {

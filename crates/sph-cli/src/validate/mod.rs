@@ -71,15 +71,19 @@ pub struct Runner {
     pub stop: Arc<AtomicBool>,
     /// `--only`: the bundled cases to run (empty: all of them).
     pub only: Vec<String>,
+    /// `--law`: the floating bodies' force laws to run (empty: all of them).
+    pub laws: Vec<String>,
     /// `--set`: overrides applied to every case after the suite's own.
     pub sets: Vec<String>,
 }
 
-/// What of the suites to run: `--only` and `--set`.
+/// What of the suites to run: `--only`, `--law` and `--set`.
 #[derive(Debug, Clone, Default)]
 pub struct Selection {
     /// The bundled cases to run (empty: all of them).
     pub only: Vec<String>,
+    /// The floating bodies' force laws to run (empty: all of them).
+    pub laws: Vec<String>,
     /// Overrides applied to every case after the suite's own.
     pub sets: Vec<String>,
 }
@@ -91,8 +95,14 @@ impl Runner {
             out,
             stop,
             only: Vec::new(),
+            laws: Vec::new(),
             sets: Vec::new(),
         }
+    }
+
+    /// Whether the force law labelled `label` is to be run (`--law`).
+    pub fn includes_law(&self, label: &str) -> bool {
+        self.laws.is_empty() || self.laws.iter().any(|l| l == label)
     }
 
     /// Whether the bundled case `name` is to be run (`--only`).
@@ -225,9 +235,14 @@ pub fn validate(
     for o in only {
         case::find_case(o, &crate::cases_dir()).map_err(|e| anyhow::anyhow!("--only {o}: {e}"))?;
     }
+    let known: Vec<&str> = floating::laws().iter().map(|(l, _)| *l).collect();
+    if let Some(bad) = selection.laws.iter().find(|l| !known.contains(&l.as_str())) {
+        anyhow::bail!("--law {bad}: not one of {}", known.join(", "));
+    }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runner = Runner {
         only: only.clone(),
+        laws: selection.laws.clone(),
         sets: selection.sets.clone(),
         ..Runner::new(out.to_path_buf(), stop)
     };
@@ -257,6 +272,7 @@ pub fn validate(
     let only_flags: String = only
         .iter()
         .map(|o| format!(" --only {o}"))
+        .chain(selection.laws.iter().map(|l| format!(" --law {l}")))
         .chain(selection.sets.iter().map(|s| format!(" --set {s}")))
         .collect();
     let mut md = format!(
@@ -323,9 +339,22 @@ mod tests {
         assert!(!out.exists());
         let runner = Runner {
             only: vec!["barge".into()],
-            ..Runner::new(out, Arc::new(AtomicBool::new(false)))
+            ..Runner::new(out.clone(), Arc::new(AtomicBool::new(false)))
         };
         assert!(runner.includes("barge") && !runner.includes("breakwater-a"));
+        let err = validate(
+            Tier::Quick,
+            &[Suite::Floating],
+            &Selection {
+                laws: vec!["modified".to_string()],
+                ..Selection::default()
+            },
+            &out,
+            Arc::new(AtomicBool::new(false)),
+        )
+        .unwrap_err();
+        assert!(format!("{err:#}").contains("--law modified: not one of"), "{err:#}");
+        assert!(!out.exists());
     }
 
     /// `--set` goes after the suite's own overrides, so it wins, and a bad
