@@ -77,7 +77,7 @@ pub fn design_draught(shape: &Shape, mass: f64, rho0: f64) -> Option<f64> {
     let (v, closed) = shape.outline();
     let (area, _) = shape.area_centroid()?;
     let target = mass / rho0;
-    if !closed || !(target > 0.0 && target < area) {
+    if !(closed && target > 0.0 && target < area) {
         return None;
     }
     let bottom = v.iter().map(|p| p.y).fold(f64::INFINITY, f64::min);

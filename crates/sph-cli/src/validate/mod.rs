@@ -353,7 +353,10 @@ mod tests {
             Arc::new(AtomicBool::new(false)),
         )
         .unwrap_err();
-        assert!(format!("{err:#}").contains("--law modified: not one of"), "{err:#}");
+        assert!(
+            format!("{err:#}").contains("--law modified: not one of"),
+            "{err:#}"
+        );
         assert!(!out.exists());
     }
 
