@@ -3,7 +3,9 @@
 //! draught"; `validation/floating-laws.sh`).
 //!
 //! `cargo run --release -p sph-bodies --example still_float -- LAW DX
-//! [paper|flume] [box|round] [heave|free] [T_END]`
+//! [paper|flume] [box|round] [heave|free] [T_END] [ALPHA] [artificial|laminar]`
+//! (ALPHA `-` for the rule; the viscosity artificial 0.1 by default, or the
+//! cases' laminar Lo & Shao)
 
 use sph_bodies::force_law::Eq17Acceleration;
 use sph_bodies::still_float::{Scheme, StillFloat, mean_std};
@@ -35,7 +37,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         _ => Dof::Heave,
     };
     let t_end: f64 = arg(5, "2.0").parse()?;
-    let alpha: Option<f64> = args.get(6).map(|a| a.parse()).transpose()?;
+    let alpha: Option<f64> = match args.get(6).map(String::as_str) {
+        None | Some("-") => None,
+        Some(a) => Some(a.parse()?),
+    };
+    let viscosity = match arg(7, "artificial").as_str() {
+        "laminar" => sph_bodies::fluid::Viscosity::default(),
+        _ => sph_bodies::fluid::Viscosity::Artificial { alpha: 0.1 },
+    };
     let float = StillFloat {
         dx,
         beam: 0.3,
@@ -50,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         alpha,
         scheme,
         c0: 20.0,
-        viscosity: sph_bodies::fluid::Viscosity::Artificial { alpha: 0.1 },
+        viscosity,
     };
     let start = std::time::Instant::now();
     let r = float.run(t_end, 0.5 * t_end)?;

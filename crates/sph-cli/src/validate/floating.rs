@@ -362,7 +362,9 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
             let label = format!("{}-decay-{law}-{dx}", f.case);
-            let (dir, _) = runner.run(&label, &case)?;
+            let Some((dir, _)) = runner.run_or_record(&label, &case, &mut checks)? else {
+                continue;
+            };
             let (floats, fit, motion) = analyse(f, &dir)?;
             series.push(Series::line(law, motion));
             let what = if f.roll {

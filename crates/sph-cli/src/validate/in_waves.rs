@@ -457,7 +457,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             }
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
-            let (dir, _) = runner.run(&format!("{}-{law}-{dx}", f.case), &case)?;
+            let label = format!("{}-{law}-{dx}", f.case);
+            let Some((dir, _)) = runner.run_or_record(&label, &case, &mut checks)? else {
+                continue;
+            };
             let fig = body_figures(f, &case, &dir, window, incident_at_body)?;
             series.push(Series::line(law, fig.motion.clone()));
             checks.push(Check::at_most(

@@ -105,6 +105,26 @@ impl Runner {
         self.laws.is_empty() || self.laws.iter().any(|l| l == label)
     }
 
+    /// `runner.run`, but a run that fails for any reason other than a stop
+    /// (Ctrl-C) becomes a failed check in `checks`, and `None`, so that one
+    /// blow-up does not stop a suite that compares several laws.
+    pub fn run_or_record(
+        &self,
+        label: &str,
+        case: &Case,
+        checks: &mut Vec<Check>,
+    ) -> Result<Option<(PathBuf, Summary)>> {
+        match self.run(label, case) {
+            Ok(r) => Ok(Some(r)),
+            Err(e) if !self.stop.load(std::sync::atomic::Ordering::Relaxed) => {
+                println!("{label}: did not complete: {e:#}");
+                checks.push(Check::completed(format!("{label}: completes"), &e));
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
     /// Whether the bundled case `name` is to be run (`--only`).
     pub fn includes(&self, name: &str) -> bool {
         self.only.is_empty() || self.only.iter().any(|o| o == name)
