@@ -47,7 +47,12 @@ impl Check {
     /// A run that did not complete (a blow-up): always a failure, with the
     /// error as its reason.
     pub fn completed(what: impl Into<String>, error: &anyhow::Error) -> Self {
-        Self::within(what, f64::NAN, (1.0, 1.0), format!("the run must complete: {error:#}"))
+        Self::within(
+            what,
+            f64::NAN,
+            (1.0, 1.0),
+            format!("the run must complete: {error:#}"),
+        )
     }
 
     pub fn passed(&self) -> bool {
