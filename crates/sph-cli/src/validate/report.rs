@@ -43,7 +43,6 @@ impl Check {
         }
     }
 
-    /// Whether it holds (a NaN never does).
     /// A run that did not complete (a blow-up): always a failure, with the
     /// error as its reason.
     pub fn completed(what: impl Into<String>, error: &anyhow::Error) -> Self {
@@ -55,6 +54,7 @@ impl Check {
         )
     }
 
+    /// Whether it holds (a NaN never does).
     pub fn passed(&self) -> bool {
         self.value >= self.lo && self.value <= self.hi
     }
