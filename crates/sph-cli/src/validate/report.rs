@@ -144,6 +144,8 @@ mod tests {
 
     #[test]
     fn a_nan_fails_and_bounds_are_inclusive() {
+        let blew_up = Check::completed("run", &anyhow::anyhow!("particle 7 left the domain"));
+        assert!(!blew_up.passed() && blew_up.why.contains("particle 7 left the domain"));
         assert!(!Check::at_most("x", f64::NAN, 1.0, "").passed());
         assert!(Check::at_most("x", 1.0, 1.0, "").passed());
         assert!(Check::within("x", 0.5, (0.5, 0.6), "").passed());
