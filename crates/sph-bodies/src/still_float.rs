@@ -7,7 +7,7 @@ use crate::gauge::pressure_at;
 use crate::scenes::{SceneError, hydrostatic_block};
 use crate::{Bodies, BodySpec, BoundarySettings, Dof, ForceLaw, Shape, Surface};
 use glam::DVec2;
-use sph_fluid::kernels::{CubicSpline, GridBox, Kernel, KernelKind, WendlandC2};
+use sph_fluid::kernels::{CubicSpline, GridBox, KernelKind, WendlandC2};
 use sph_fluid::{DensityFilter, FluidSettings, Solver};
 
 /// Which numerical scheme the water and walls use.
@@ -206,10 +206,10 @@ impl StillFloat {
             let grid = solver.current_grid()?;
             let p = match kind {
                 KernelKind::CubicSpline => {
-                    gauge(&CubicSpline::new(kernel_h), keel_now, &pos, &pressure, grid)
+                    pressure_at(&CubicSpline::new(kernel_h), keel_now, &pos, &pressure, grid)
                 }
                 KernelKind::WendlandC2 => {
-                    gauge(&WendlandC2::new(kernel_h), keel_now, &pos, &pressure, grid)
+                    pressure_at(&WendlandC2::new(kernel_h), keel_now, &pos, &pressure, grid)
                 }
             };
             if let Some(p) = p {
@@ -218,16 +218,6 @@ impl StillFloat {
         }
         Ok(out)
     }
-}
-
-fn gauge<K: Kernel>(
-    kernel: &K,
-    point: DVec2,
-    pos: &[DVec2],
-    pressure: &[f64],
-    grid: &sph_fluid::kernels::CellGrid,
-) -> Option<f64> {
-    pressure_at(kernel, point, pos, pressure, grid)
 }
 
 /// An open tank `width` wide whose walls stand `gap` outside the water.
