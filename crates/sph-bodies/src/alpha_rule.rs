@@ -12,9 +12,10 @@
 //! with it (docs/bodies.md); the rule keeps the push of that lattice the
 //! same at any kernel: `α = g T · S(1.33)/S(h/dx)`.
 
-use crate::Shape;
 use crate::force_law::{SolidFluidPair, repulsion_eq14};
+use crate::{BodySpec, BoundarySettings, Shape};
 use glam::DVec2;
+use sph_fluid::FluidSettings;
 use sph_fluid::kernels::WendlandQuintic1D;
 
 /// Lattice offsets averaged along the wall in [`lattice_repulsion_sum`].
@@ -66,6 +67,23 @@ pub const PAPER_H_OVER_DX: f64 = 1.33;
 pub fn hull_alpha(g: f64, draught: f64, repulsion_h_over_dx: f64, beta: f64) -> f64 {
     g * draught * lattice_repulsion_sum(PAPER_H_OVER_DX, beta)
         / lattice_repulsion_sum(repulsion_h_over_dx, beta)
+}
+
+/// The rule's `α` for `spec` in `fluid` with boundary `settings`: `None`
+/// for a body the fluid does not move, without gravity (nothing floats), or
+/// for a section that cannot float ([`design_draught`]).
+pub fn floating_alpha(
+    spec: &BodySpec,
+    fluid: &FluidSettings,
+    settings: &BoundarySettings,
+) -> Option<f64> {
+    let g = fluid.gravity.length();
+    if !(spec.dof.is_dynamic() && g > 0.0) {
+        return None;
+    }
+    let draught = design_draught(&spec.shape, spec.mass, fluid.rho0)?;
+    let h_over_dx = settings.repulsion_h_over_dx.unwrap_or(fluid.h_over_dx);
+    Some(hull_alpha(g, draught, h_over_dx, settings.beta))
 }
 
 /// The design draught of a closed `shape` of mass `mass` per metre in water

@@ -1,7 +1,7 @@
 //! Walls and bodies as one coupling to the fluid: the forces of Eq. 13–18 at
 //! every stage, and the rigid-body ODEs of Eq. 11–12 in the same RK4 stages.
 
-use crate::alpha_rule::{design_draught, hull_alpha};
+use crate::alpha_rule::floating_alpha;
 use crate::boundary::{BoundaryParticles, rotate};
 use crate::force_law::{
     BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, Unmodified, pressure_wall_layers,
@@ -328,22 +328,7 @@ impl Bodies {
                 }
             }
             alphas.push(spec.alpha.unwrap_or_else(|| {
-                // A floating body left without α gets the rule of
-                // alpha_rule.rs: g T over the lattice sum of Eq. 14.
-                // (Not without gravity, where nothing floats.)
-                let g = fluid.gravity.length();
-                let draught = (spec.dof.is_dynamic() && g > 0.0)
-                    .then(|| design_draught(&spec.shape, spec.mass, fluid.rho0))
-                    .flatten();
-                match draught {
-                    Some(t) => hull_alpha(
-                        g,
-                        t,
-                        settings.repulsion_h_over_dx.unwrap_or(fluid.h_over_dx),
-                        settings.beta,
-                    ),
-                    None => settings.alpha,
-                }
+                floating_alpha(&spec, fluid, &settings).unwrap_or(settings.alpha)
             }));
             if spec.dof.is_dynamic() && !(spec.mass.is_finite() && spec.mass > 0.0) {
                 return Err(BodyError::InvalidBody {
@@ -618,7 +603,7 @@ impl Bodies {
         let tait = Tait::new(s.rho0, s.c0, s.gamma);
         let p_bg = s.background_pressure;
         let sp = &self.particles;
-        let body = &self.bodies[chunk.body];
+        let accel = self.bodies[chunk.body].acceleration_field(stage.time);
         chunk.forces.clear();
         chunk.on_fluid.clear();
         chunk.inertia.clear();
@@ -631,7 +616,7 @@ impl Bodies {
             let (x_b, u_b) = (sp.pos[b], sp.vel[b]);
             // Eq. 27's g − a_w: a prescribed wall's translation (its
             // rotation, if any, left out), a floating body's last evaluation.
-            let body_force = self.gravity - body.point_acceleration(x_b, stage.time);
+            let body_force = self.gravity - accel.at(x_b);
             let near = &mut chunk.scratch;
             near.clear();
             let p_b = extrapolated_pressure(
@@ -695,11 +680,11 @@ impl Bodies {
             .with_max_len(1)
             .filter(|c| self.bodies[c.body].force_law == ForceLaw::Pressure)
             .map(|chunk| {
-                let body = &self.bodies[chunk.body];
+                let accel = self.bodies[chunk.body].acceleration_field(stage.time);
                 let mut part = Vec::new();
                 for b in chunk.range.clone() {
                     let first = part.len();
-                    let body_force = self.gravity - body.point_acceleration(sp.pos[b], stage.time);
+                    let body_force = self.gravity - accel.at(sp.pos[b]);
                     let p_b = extrapolated_pressure(
                         &kernel,
                         stage,
@@ -767,6 +752,7 @@ impl Bodies {
         let body = &self.bodies[chunk.body];
         // Only the relative form of Eq. 17 reads the solid's acceleration.
         let relative = matches!(body.force_law, ForceLaw::ModifiedRelative { .. });
+        let accel = body.acceleration_field(stage.time);
         chunk.forces.clear();
         chunk.on_fluid.clear();
         chunk.inertia.clear();
@@ -801,7 +787,7 @@ impl Bodies {
                 continue;
             }
             let law = if relative {
-                law.at_solid(body.point_acceleration(x_b, stage.time))
+                law.at_solid(accel.at(x_b))
             } else {
                 law
             };

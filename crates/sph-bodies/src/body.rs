@@ -50,6 +50,25 @@ impl Motion for SinusoidalMotion {
     }
 }
 
+/// A rigid body's acceleration at any of its points, `a_g + α × r − ω² r`
+/// with `r = x − x_g` ([`RigidBody::acceleration_field`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AccelerationField {
+    a_g: DVec2,
+    alpha: f64,
+    omega2: f64,
+    cog: DVec2,
+}
+
+impl AccelerationField {
+    /// The acceleration of the material point at `x`.
+    #[inline]
+    pub fn at(&self, x: DVec2) -> DVec2 {
+        let arm = x - self.cog;
+        self.a_g + self.alpha * arm.perp() - self.omega2 * arm
+    }
+}
+
 /// A body's degrees of freedom.
 #[derive(Debug, Clone)]
 pub enum Dof {
@@ -143,17 +162,23 @@ impl RigidBody {
 }
 
 impl RigidBody {
-    /// The acceleration of the body's material point at `x` at time `t`:
-    /// a prescribed body's translation ([`RigidBody::wall_acceleration`]),
-    /// zero for fixed and sliding walls, and for a body the fluid moves its
-    /// last evaluation's `a_g + α × r − ω² r` with `r = x − x_g`.
-    pub fn point_acceleration(&self, x: DVec2, t: f64) -> DVec2 {
-        if self.dof.is_dynamic() {
+    /// The acceleration field of the body's material points at time `t`
+    /// ([`AccelerationField::at`]): a prescribed body's translation
+    /// ([`RigidBody::wall_acceleration`], a central difference, so taken
+    /// once for all its particles), zero for fixed and sliding walls, and
+    /// for a body the fluid moves its last evaluation's `a_g + α × r − ω² r`.
+    pub fn acceleration_field(&self, t: f64) -> AccelerationField {
+        let (a_g, alpha, omega) = if self.dof.is_dynamic() {
             let (a_g, alpha) = self.last_acceleration;
-            let arm = x - self.state.cog;
-            a_g + alpha * arm.perp() - self.state.omega * self.state.omega * arm
+            (a_g, alpha, self.state.omega)
         } else {
-            self.wall_acceleration(t)
+            (self.wall_acceleration(t), 0.0, 0.0)
+        };
+        AccelerationField {
+            a_g,
+            alpha,
+            omega2: omega * omega,
+            cog: self.state.cog,
         }
     }
 

@@ -42,7 +42,7 @@ pub mod wall_pressure;
 pub mod wedge_entry;
 
 pub use bodies::{Bodies, BodySpec, Surface};
-pub use body::{BodyState, Dof, Motion, RigidBody, SinusoidalMotion};
+pub use body::{AccelerationField, BodyState, Dof, Motion, RigidBody, SinusoidalMotion};
 pub use boundary::{BoundaryParticles, rotate};
 pub use error::BodyError;
 pub use force_law::ForceLaw;
