@@ -7,6 +7,7 @@ use crate::force_law::{
     BoundaryForce, Eq17Acceleration, Modified, ModifiedConsistent, Unmodified, pressure_wall_layers,
 };
 use crate::inertia::{InertialShare, add_consistent_inertia, singular_inertia};
+use crate::restoring::Restoring;
 use crate::solid_neighbours::SolidNeighbours;
 use crate::solid_pair_terms::{
     FluidFields, Near, PairShares, SolidSide, each_pair, grad_w_ib_lanes,
@@ -56,6 +57,8 @@ pub struct BodySpec {
     /// a whole wall: a no-slip wall where the wall drives the flow, such as
     /// the cavity's lid (docs/bodies.md, "Viscous walls").
     pub layers: usize,
+    /// Springs and dampers on its degrees of freedom (none by default).
+    pub restoring: Restoring,
 }
 
 /// Where boundary particles are laid relative to a closed outline.
@@ -96,6 +99,7 @@ impl BodySpec {
             surface: Surface::OnOutline,
             alpha: None,
             layers: 1,
+            restoring: Restoring::default(),
         }
     }
 }
@@ -330,6 +334,20 @@ impl Bodies {
             alphas.push(spec.alpha.unwrap_or_else(|| {
                 floating_alpha(&spec, fluid, &settings).unwrap_or(settings.alpha)
             }));
+            spec.restoring
+                .validate()
+                .map_err(|reason| BodyError::InvalidBody {
+                    body: spec.name.clone(),
+                    reason,
+                })?;
+            if !spec.restoring.is_empty() && !spec.dof.is_dynamic() {
+                return Err(BodyError::InvalidBody {
+                    body: spec.name,
+                    reason: "springs and dampers (restoring) need a body that moves with the \
+                             fluid: Heave, Roll or Free"
+                        .into(),
+                });
+            }
             if spec.dof.is_dynamic() && !(spec.mass.is_finite() && spec.mass > 0.0) {
                 return Err(BodyError::InvalidBody {
                     body: spec.name,
@@ -374,20 +392,23 @@ impl Bodies {
                 Dof::Roll => (DVec2::ZERO, spec.omega),
                 Dof::Free => (spec.velocity, spec.omega),
             };
-            bodies.push(RigidBody::new(
-                spec.name,
-                spec.mass,
-                spec.inertia,
-                spec.dof,
-                spec.force_law,
-                BodyState {
-                    cog,
-                    angle: 0.0,
-                    vel,
-                    omega,
-                },
-                start..particles.len(),
-            ));
+            bodies.push(
+                RigidBody::new(
+                    spec.name,
+                    spec.mass,
+                    spec.inertia,
+                    spec.dof,
+                    spec.force_law,
+                    BodyState {
+                        cog,
+                        angle: 0.0,
+                        vel,
+                        omega,
+                    },
+                    start..particles.len(),
+                )
+                .with_restoring(spec.restoring),
+            );
         }
         let chunks = chunks_of(&bodies);
         let mut this = Self {

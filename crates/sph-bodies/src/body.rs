@@ -1,6 +1,7 @@
 //! Rigid bodies and their degrees of freedom (Eq. 11–12).
 
 use crate::ForceLaw;
+use crate::restoring::Restoring;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -141,6 +142,10 @@ pub struct RigidBody {
     /// to the degrees of freedom: what the relative form of Eq. 17 and the
     /// `Pressure` law's extrapolation read as the body's acceleration.
     pub last_acceleration: (DVec2, f64),
+    /// Springs and dampers on its degrees of freedom.
+    pub restoring: Restoring,
+    /// Where those springs hold the centre of gravity at rest.
+    pub anchor: DVec2,
     stage_force: DVec2,
     stage_torque: f64,
 }
@@ -182,7 +187,8 @@ impl RigidBody {
         }
     }
 
-    /// A body at rest in `state` owning `particles`.
+    /// A body at rest in `state` owning `particles`, without springs
+    /// ([`RigidBody::with_restoring`]).
     pub(crate) fn new(
         name: String,
         mass: f64,
@@ -193,6 +199,8 @@ impl RigidBody {
         particles: Range<usize>,
     ) -> Self {
         Self {
+            restoring: Restoring::default(),
+            anchor: state.cog,
             name,
             mass,
             inertia,
@@ -209,6 +217,14 @@ impl RigidBody {
             stage_force: DVec2::ZERO,
             stage_torque: 0.0,
         }
+    }
+
+    /// The body with `restoring`'s springs, anchored where it says or at
+    /// the body's present centre of gravity.
+    pub(crate) fn with_restoring(mut self, restoring: Restoring) -> Self {
+        self.anchor = restoring.anchor.unwrap_or(self.state.cog);
+        self.restoring = restoring;
+        self
     }
 
     /// Records the force and torque of stage `stage` of a step whose
@@ -238,11 +254,13 @@ impl RigidBody {
     }
 
     /// The body's acceleration and angular acceleration, Eq. 11–12, from the
-    /// fluid force and torque, masked to its degrees of freedom.
+    /// fluid force and torque and its springs' and dampers' loads
+    /// ([`Restoring::load`]), masked to its degrees of freedom.
     pub fn accelerations(&self, gravity: DVec2) -> (DVec2, f64) {
-        let accel = gravity + self.fluid_force / self.mass;
+        let (spring_force, spring_moment) = self.restoring.load(&self.state, self.anchor);
+        let accel = gravity + (self.fluid_force + spring_force) / self.mass;
         let alpha = if self.inertia > 0.0 {
-            self.fluid_torque / self.inertia
+            (self.fluid_torque + spring_moment) / self.inertia
         } else {
             0.0
         };

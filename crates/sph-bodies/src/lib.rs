@@ -15,6 +15,7 @@
 //! | one solid–fluid pair's terms, four pairs to an AVX2 register | `solid_pair_terms.rs` |
 //! | force and torque on a body, Eq. 13 | [`Bodies`] (`stage_rates`) |
 //! | rigid-body motion, Eq. 11–12 | [`RigidBody::accelerations`] |
+//! | springs and dampers on a body's sway, heave, roll | [`restoring::Restoring`] |
 //! | pressure on a body (Section 4.2) | [`gauge::pressure_at`] |
 //! | a hull floating in still water, every law | [`still_float::StillFloat`] |
 //! | wedge entry momentum theory (von Kármán, Wagner) | [`wedge_entry`] |
@@ -31,6 +32,7 @@ pub mod force_law;
 pub mod gauge;
 mod geometry;
 mod inertia;
+pub mod restoring;
 pub mod scenes;
 mod settings;
 mod solid_neighbours;
@@ -47,6 +49,7 @@ pub use boundary::{BoundaryParticles, rotate};
 pub use error::BodyError;
 pub use force_law::ForceLaw;
 pub use geometry::{Shape, lattice_in_box, offset_polygon, polyline_points};
+pub use restoring::{Restoring, SpringDamper};
 pub use settings::BoundarySettings;
 
 pub use sph_fluid as fluid;

@@ -11,6 +11,7 @@ pub mod output;
 pub mod overrides;
 pub mod run;
 pub mod stolen_time;
+pub mod sweep;
 pub mod validate;
 pub mod wave_analysis;
 
@@ -50,6 +51,11 @@ enum Command {
     /// Wave heights, mean levels, wavelength and Goda–Suzuki reflection from
     /// a run's surface gauges (also written to RUN/waves.json).
     Waves(WavesArgs),
+    /// Run a case over lists of values (wave periods, masses, laws) and
+    /// report the body's response against period: `sweep barge --periods
+    /// 0.8,1.0,1.2 --law pressure`, `--jobs N` here, `--emit slurm|list`
+    /// for a cluster, then `--collect DIR`.
+    Sweep(sweep::SweepArgs),
 }
 
 #[derive(Debug, Args)]
@@ -241,12 +247,21 @@ where
     let mut args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
     // `sph-cli CASE …` means `sph-cli run CASE …`.
     let first = args.get(1).and_then(|a| a.to_str()).unwrap_or("");
-    let known = ["run", "check", "list", "validate", "waves", "bench", "help"];
+    let known = [
+        "run", "check", "list", "validate", "waves", "bench", "sweep", "help",
+    ];
     if args.len() > 1 && !first.starts_with('-') && !known.contains(&first) {
         args.insert(1, "run".into());
     }
+    let command_line = args
+        .iter()
+        .skip(1)
+        .map(|a| sweep::emit::shell_quote(&a.to_string_lossy()))
+        .collect::<Vec<_>>()
+        .join(" ");
     let cli = Cli::try_parse_from(args)?;
     match cli.command {
+        Command::Sweep(args) => sweep::sweep(args, stop, format!("sph-cli {command_line}")),
         Command::List => {
             use std::io::Write;
             let mut out = std::io::stdout().lock();
@@ -388,7 +403,10 @@ fn resident_bytes() -> Option<u64> {
 /// called from outside a pool, every loop would be injected into it and the
 /// caller woken afterwards, which costs a 10k-particle run 8–15% of its
 /// speed (docs/performance.md, step 7).
-fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<R> + Send) -> Result<R> {
+pub(crate) fn in_pool<R: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> Result<R> + Send,
+) -> Result<R> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         builder = builder.num_threads(n);

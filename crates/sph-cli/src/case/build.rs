@@ -309,6 +309,7 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
             surface: b.surface,
             alpha: b.alpha,
             layers: b.layers,
+            restoring: b.restoring,
         })
         .collect();
     if let Some(p) = &case.paddle {

@@ -9,7 +9,7 @@ pub use load::{CaseError, find_case, known_cases, load_case_file, parse_case};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use sph_waves::bodies::fluid::FluidSettings;
-use sph_waves::bodies::{BoundarySettings, ForceLaw, Shape, SinusoidalMotion, Surface};
+use sph_waves::bodies::{BoundarySettings, ForceLaw, Restoring, Shape, SinusoidalMotion, Surface};
 use sph_waves::paddle::PaddleStroke;
 use sph_waves::sponge::SpongeLayer;
 
@@ -151,6 +151,12 @@ pub struct BodyCase {
     /// side, which a no-slip wall that drives the flow needs (the cavity).
     #[serde(default = "one_layer")]
     pub layers: usize,
+    /// Linear springs and dampers on sway, heave and roll:
+    /// `restoring: (sway: Some((stiffness: 20.0, damping: 0.5)))`, each on
+    /// the centre of gravity's displacement from `anchor` (default: where it
+    /// starts) or on the roll angle (docs/bodies.md, "Springs and dampers").
+    #[serde(default)]
+    pub restoring: Restoring,
 }
 
 fn one_layer() -> usize {

@@ -257,6 +257,7 @@ fn tank(floater: &Floater, mut case: Case, force_law: ForceLaw) -> Result<Case> 
             surface: Surface::SolidRight,
             alpha: None,
             layers: wall_layers,
+            restoring: Default::default(),
         },
         body,
     ];

@@ -206,7 +206,7 @@ fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
 }
 
 /// The body's centre (its box's), m.
-fn centre(case: &Case, body: &str) -> Result<DVec2> {
+pub(crate) fn centre(case: &Case, body: &str) -> Result<DVec2> {
     let b = case
         .bodies
         .iter()
@@ -220,7 +220,7 @@ fn centre(case: &Case, body: &str) -> Result<DVec2> {
 
 /// The same flume without `body` (and its probes), with a gauge at the
 /// body's centre for the incident wave there.
-fn without_body(mut case: Case, body: &str) -> Result<Case> {
+pub(crate) fn without_body(mut case: Case, body: &str) -> Result<Case> {
     let x_c = centre(&case, body)?.x;
     case.name = format!("{}-empty", case.name);
     case.bodies.retain(|b| b.name != body);
@@ -237,7 +237,7 @@ fn without_body(mut case: Case, body: &str) -> Result<Case> {
 }
 
 /// The flume's wave: period, wavelength, wavenumber, target height.
-fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
+pub(crate) fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
     use sph_waves::paddle::PaddleStroke;
     let paddle = case.paddle.as_ref().context("no paddle")?;
     let PaddleStroke::Target {
@@ -254,7 +254,7 @@ fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
 }
 
 /// Periods fitted: quick and full tier.
-const FIT_PERIODS: (f64, f64) = (3.0, 5.0);
+pub(crate) const FIT_PERIODS: (f64, f64) = (3.0, 5.0);
 
 /// The full tier runs at least this many periods (issue 8).
 const FULL_MIN_PERIODS: f64 = 10.0;
@@ -262,7 +262,7 @@ const FULL_MIN_PERIODS: f64 = 10.0;
 /// A run's end time: the ramp, then until the full-height front has
 /// reached the farthest gauge and what the body reflects has come back to
 /// the nearest (at the group speed), and `fit` periods to fit.
-fn end_time(case: &Case, x_body: f64, wave: &LinearWave, fit: f64) -> f64 {
+pub(crate) fn end_time(case: &Case, x_body: f64, wave: &LinearWave, fit: f64) -> f64 {
     let xs: Vec<f64> = case.surface_gauges().map(|g| g.x).collect();
     let far = xs.iter().copied().fold(0.0, f64::max);
     let near = xs.iter().copied().fold(f64::INFINITY, f64::min);
@@ -298,7 +298,7 @@ struct BodyFigures {
 /// The first-harmonic amplitude and phase `atan2(B, A)` of the record `s`
 /// over the report's window, its mean there (the fit's constant) and its
 /// largest value. `None` with too few samples in the window.
-fn harmonic(t: &[f64], s: &[f64], r: &WaveReport) -> Option<(f64, f64, f64, f64)> {
+pub(crate) fn harmonic(t: &[f64], s: &[f64], r: &WaveReport) -> Option<(f64, f64, f64, f64)> {
     let (tw, sw): (Vec<f64>, Vec<f64>) = t
         .iter()
         .zip(s)
@@ -314,7 +314,7 @@ fn harmonic(t: &[f64], s: &[f64], r: &WaveReport) -> Option<(f64, f64, f64, f64)
 }
 
 /// Wraps an angle to (−180°, 180°].
-fn wrap_deg(mut a: f64) -> f64 {
+pub(crate) fn wrap_deg(mut a: f64) -> f64 {
     while a > 180.0 {
         a -= 360.0;
     }
@@ -324,7 +324,10 @@ fn wrap_deg(mut a: f64) -> f64 {
     a
 }
 
-fn gauge<'a>(r: &'a WaveReport, name: &str) -> Result<&'a crate::wave_analysis::GaugeWave> {
+pub(crate) fn gauge<'a>(
+    r: &'a WaveReport,
+    name: &str,
+) -> Result<&'a crate::wave_analysis::GaugeWave> {
     r.gauges
         .iter()
         .find(|g| g.name == name)

@@ -75,6 +75,8 @@ pub struct Runner {
     pub laws: Vec<String>,
     /// `--set`: overrides applied to every case after the suite's own.
     pub sets: Vec<String>,
+    /// No progress bars (several runs at once would interleave them).
+    pub quiet: bool,
 }
 
 /// What of the suites to run: `--only`, `--law` and `--set`.
@@ -97,6 +99,7 @@ impl Runner {
             only: Vec::new(),
             laws: Vec::new(),
             sets: Vec::new(),
+            quiet: false,
         }
     }
 
@@ -172,7 +175,7 @@ impl Runner {
         }
         let opts = RunOptions {
             out: dir.clone(),
-            quiet: false,
+            quiet: self.quiet,
             resume,
             stop: self.stop.clone(),
         };
