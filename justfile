@@ -24,3 +24,7 @@ validate TIER="quick":
 lint:
     cargo fmt --all -- --check
     cargo clippy --workspace --all-targets -- -D warnings
+
+# A bundled response sweep, published into docs/validation.md: `just sweep barge-roll quick`.
+sweep NAME TIER="quick" *ARGS:
+    validation/sweep.sh {{NAME}} {{TIER}} {{ARGS}}

@@ -23,6 +23,11 @@ Output: a Markdown body on stdout (RAO and phase lag behind the incident crest
 at the body's centre), as `sph-cli validate --suite in-waves` defines them.
 
 Usage: validation/potential_flow.py [quick|full]
+       validation/potential_flow.py curve CASE T1,T2,... [quick|full]
+
+The `curve` form writes CSV `period,dof,rao,lag_deg` on stdout for one case's
+section over the given wave periods: the potential-flow curve that
+`sph-cli sweep --potential-flow FILE` draws beside the swept responses.
 """
 import math
 import sys
@@ -200,5 +205,29 @@ def main():
             sys.stdout.flush()
 
 
+def curve(case, periods, tier):
+    """RAO and lag of one section over `periods`, as CSV on stdout (the
+    shorter span: the two agree to about 1%)."""
+    matches = [b for b in BODIES if b["case"] == case]
+    if not matches:
+        sys.exit(f"no section for case '{case}'; known: " + ", ".join(b["case"] for b in BODIES))
+    panel, along = (0.025, 0.1) if tier == "quick" else (0.0125, 0.1)
+    cpt.set_logging("ERROR")
+    print(f"# Capytaine {cpt.__version__}, {tier} panels, span 20 B: "
+          f"validation/potential_flow.py curve {case} {','.join(str(t) for t in periods)} {tier}")
+    print("period,dof,rao,lag_deg")
+    for t in periods:
+        b = dict(matches[0], period=t)
+        r = section_response(b, 20 * b["beam"], panel, along)
+        print(f"{t},{b['dof']},{r['rao']:.5f},{r['lag']:.2f}")
+        sys.stdout.flush()
+
+
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) > 1 and sys.argv[1] == "curve":
+        if len(sys.argv) < 4:
+            sys.exit("usage: potential_flow.py curve CASE T1,T2,... [quick|full]")
+        curve(sys.argv[2], [float(v) for v in sys.argv[3].split(",")],
+              sys.argv[4] if len(sys.argv) > 4 else "quick")
+    else:
+        main()

@@ -545,7 +545,17 @@ fn check(case: &case::Case) -> Result<()> {
             sph_waves::bodies::ForceLaw::Pressure => String::new(),
             _ => format!(", α = {alpha:.4} m²/s²"),
         };
-        println!("body        {}: {law}{stiffness}", body.name);
+        let springs: String = [
+            ("sway", body.restoring.sway),
+            ("heave", body.restoring.heave),
+            ("roll", body.restoring.roll),
+        ]
+        .iter()
+        .filter_map(|(dof, s)| {
+            s.map(|s| format!(", {dof} spring k = {} c = {}", s.stiffness, s.damping))
+        })
+        .collect();
+        println!("body        {}: {law}{stiffness}{springs}", body.name);
     }
     println!(
         "dx, h       {} m, {:.5} m (h/dx = {})",

@@ -103,6 +103,14 @@ pub fn check(case: &Case) -> Result<(), Problem> {
         if let Motion::Sinusoidal(m) = b.motion {
             positive(&at("motion.period"), m.period)?;
         }
+        b.restoring.validate().map_err(|m| (at("restoring"), m))?;
+        if !moving && !b.restoring.is_empty() {
+            return Err((
+                at("restoring"),
+                "springs and dampers need a body that moves with the fluid (Heave, Roll or Free)"
+                    .into(),
+            ));
+        }
         if let Some(alpha) = b.alpha {
             positive(&at("alpha"), alpha)?;
         }

@@ -185,15 +185,16 @@ pub fn csv(plan: &Plan, rows: &[Row]) -> String {
     s
 }
 
-/// Reads a potential-flow curve: CSV `period,dof,rao,lag_deg`
-/// (`validation/potential_flow.py curve`).
+/// Reads a potential-flow curve: CSV `period,dof,rao,lag_deg` after a
+/// header, `#` lines ignored (`validation/potential_flow.py curve`).
 pub fn read_theory(path: &Path) -> Result<Vec<TheoryPoint>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let mut points = Vec::new();
-    for (n, line) in text.lines().enumerate().skip(1) {
+    for (n, line) in text.lines().enumerate() {
         let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        if f.len() < 4 {
+        // Comments, the header and a solver's stray log lines.
+        if line.starts_with('#') || f.len() < 4 || f[0] == "period" {
             continue;
         }
         let dof = match f[1] {

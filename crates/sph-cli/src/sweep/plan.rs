@@ -5,7 +5,7 @@
 
 use crate::case::{self, Case, Probe};
 use crate::validate::floating;
-use crate::validate::in_waves::{FIT_PERIODS, centre, end_time, wave_of, without_body};
+use crate::validate::in_waves::{FIT_PERIODS, centre, cut_flume, end_time, wave_of, without_body};
 use anyhow::{Context, Result, bail, ensure};
 use serde::{Deserialize, Serialize};
 use sph_waves::bodies::Shape;
@@ -245,7 +245,8 @@ fn is_explicit(explicit: &[String], path: &str) -> bool {
 
 /// Sets what the case derives from the paddle's period, unless the user set
 /// it: each sponge's tuned wavelength and its width (the base case's width
-/// in wavelengths, as far as the flume behind the last gauge allows), the
+/// in wavelengths; the flume is lengthened where a wider sponge would reach
+/// over the gauges), the
 /// Goda–Suzuki pair's spacing (`eta_up1` a quarter wavelength before
 /// `eta_up2`, kept a depth from the paddle), the end time (the in-waves
 /// suite's: the ramp, the fronts past every gauge and back, five periods to
@@ -261,31 +262,26 @@ pub fn derive_from_period(
     let (base_wave, _) = wave_of(base)?;
     let period = TAU / wave.omega;
     let mut notes = Vec::new();
-    let last_gauge = case
-        .surface_gauges()
-        .map(|g| g.x)
-        .fold(f64::NEG_INFINITY, f64::max);
-    for (k, s) in case.sponges.iter_mut().enumerate() {
-        let b = base.sponges.get(k).copied().unwrap_or(*s);
+    // A right-hand sponge a wavelength wide (as many as the base's) that
+    // would reach over the gauges gets the room it needs: the flume is
+    // lengthened at the sponge's start, behind every gauge and body.
+    for k in 0..case.sponges.len() {
+        let s = case.sponges[k];
+        let b = base.sponges.get(k).copied().unwrap_or(s);
         if !is_explicit(explicit, &format!("sponges.{k}.wavelength")) {
-            s.wavelength = wave.length;
+            case.sponges[k].wavelength = wave.length;
         }
         if !is_explicit(explicit, &format!("sponges.{k}.width")) {
-            // The base's gap between the last gauge and the sponge's start.
             let wanted = b.width / base_wave.length * wave.length;
-            let width =
-                if matches!(s.side, sph_waves::sponge::Side::Right) && last_gauge.is_finite() {
-                    let gap = (b.end - b.width) - last_gauge;
-                    wanted.min(s.end - last_gauge - gap.max(0.0))
-                } else {
-                    wanted
-                };
-            ensure!(
-                width > 0.0,
-                "sponge {k}: no room for it behind the last gauge at T = {period} s"
-            );
-            s.width = width;
+            let start = s.end - s.width;
+            if matches!(s.side, sph_waves::sponge::Side::Right) && wanted > s.width {
+                let extra = wanted - s.width;
+                *case = cut_flume(case.clone(), start, -extra)?;
+                notes.push(format!("the flume {extra:.3} m longer"));
+            }
+            case.sponges[k].width = wanted;
         }
+        let s = case.sponges[k];
         notes.push(format!(
             "sponge {k}: {:.3} m = {:.2} L",
             s.width,
@@ -513,4 +509,111 @@ impl Plan {
 /// The incident linear wave of a point's case.
 pub fn wave_at(case: &Case) -> Result<LinearWave> {
     Ok(wave_of(case)?.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn barge() -> Case {
+        let path = crate::case::find_case("barge", &crate::cases_dir()).unwrap();
+        crate::case::load_case_file(&path).unwrap().0
+    }
+
+    fn gauge_x(case: &Case, name: &str) -> f64 {
+        case.surface_gauges().find(|g| g.name == name).unwrap().x
+    }
+
+    #[test]
+    fn values_split_at_top_level_commas_only() {
+        let a = parse_axis(r#"bodies.1.restoring.sway={"stiffness":1,"damping":2},null"#).unwrap();
+        assert_eq!(a.path, "bodies.1.restoring.sway");
+        assert_eq!(a.values, [r#"{"stiffness":1,"damping":2}"#, "null"]);
+        let a = parse_axis(r#"name="a,b", c"#).unwrap();
+        assert_eq!(a.values, [r#""a,b""#, "c"]);
+        assert!(
+            parse_axis("fluid.c0=30,,40")
+                .unwrap_err()
+                .to_string()
+                .contains("empty")
+        );
+        assert!(parse_axis("fluid.c0=[1,2").is_err());
+        assert!(parse_axis("=1,2").is_err());
+    }
+
+    /// The base case's own period derives the base case's sponge and
+    /// gauges; another period scales the sponge with the wavelength (the
+    /// flume lengthened where it would reach the gauges) and keeps the
+    /// Goda–Suzuki pair a quarter wavelength apart. What the user set stays.
+    #[test]
+    fn the_period_carries_the_sponge_the_gauge_pair_and_the_end_time() {
+        let base = barge();
+        let (w0, _) = wave_of(&base).unwrap();
+        let mut same = base.clone();
+        derive_from_period(&mut same, &base, "barge", &[]).unwrap();
+        assert_relative_eq!(
+            same.sponges[0].width,
+            base.sponges[0].width,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(same.sponges[0].wavelength, w0.length, max_relative = 1e-4);
+        assert_relative_eq!(
+            gauge_x(&same, "eta_up2") - gauge_x(&same, "eta_up1"),
+            0.25 * w0.length,
+            max_relative = 1e-9
+        );
+        let ratio = base.sponges[0].width / w0.length;
+        for period in [0.8, 2.0] {
+            let mut c = apply(&base, period);
+            let notes = derive_from_period(&mut c, &base, "barge", &[]).unwrap();
+            let wave = LinearWave::new(period, 0.9, 9.81).unwrap();
+            let s = c.sponges[0];
+            assert_relative_eq!(s.wavelength, wave.length, max_relative = 1e-12);
+            assert_relative_eq!(s.width / wave.length, ratio, max_relative = 1e-12);
+            // The sponge starts behind the last gauge, as in the base case.
+            let last = c.surface_gauges().map(|g| g.x).fold(0.0, f64::max);
+            assert!(s.end - s.width >= last, "T = {period}: {notes:?}");
+            let longer = s.end - base.sponges[0].end;
+            if period > 1.2 {
+                let extra = s.width - base.sponges[0].width;
+                assert_relative_eq!(longer, extra, max_relative = 1e-12);
+                assert_relative_eq!(
+                    c.fill[0].max.x - base.fill[0].max.x,
+                    extra,
+                    max_relative = 1e-12
+                );
+                assert_relative_eq!(
+                    c.domain.max.x - base.domain.max.x,
+                    extra,
+                    max_relative = 1e-12
+                );
+            } else {
+                assert_eq!(longer, 0.0, "a shorter wave keeps the flume");
+            }
+            assert_relative_eq!(
+                gauge_x(&c, "eta_up2") - gauge_x(&c, "eta_up1"),
+                0.25 * wave.length,
+                max_relative = 1e-9
+            );
+            assert_eq!(c.time.probe_interval, Some(period / 60.0));
+            crate::case::build::check(&c).unwrap();
+        }
+        // Set by the user: kept.
+        let mut c = apply(&base, 2.0);
+        c.sponges[0].width = 1.5;
+        c.time.end = 7.0;
+        derive_from_period(
+            &mut c,
+            &base,
+            "barge",
+            &["sponges.0.width".into(), "time.end".into()],
+        )
+        .unwrap();
+        assert_eq!((c.sponges[0].width, c.time.end), (1.5, 7.0));
+    }
+
+    fn apply(base: &Case, period: f64) -> Case {
+        crate::overrides::apply_set(base, &format!("paddle.stroke.Target.period={period}")).unwrap()
+    }
 }

@@ -110,16 +110,19 @@ const ENERGY_KEPT: (f64, &[&str]) = (0.85, &["barge", "round-bilge"]);
 
 /// Cuts the stretch `x..x + length` out of the flume: everything beyond it
 /// (bodies, gauges, sponges, the fill, the domain's end) moves upstream by
-/// `length`. A body or gauge in the stretch is an error.
-fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
+/// `length`. A body or gauge in the stretch is an error. A negative
+/// `length` lengthens the flume instead: everything at or beyond `x` moves
+/// downstream by `−length`, and the floor and fill stretch over the gap.
+pub(crate) fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
+    let from = x + length.max(0.0);
     let shift = |p: DVec2| {
-        if p.x >= x + length {
+        if p.x >= from {
             p - DVec2::new(length, 0.0)
         } else {
             p
         }
     };
-    let inside = |px: f64| px > x && px < x + length;
+    let inside = |px: f64| length > 0.0 && px > x && px < x + length;
     for b in &mut case.bodies {
         let points: Vec<DVec2> = match &b.shape {
             Shape::Box { min, max } | Shape::RoundBilge { min, max, .. } => vec![*min, *max],
@@ -139,7 +142,7 @@ fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
             });
         let overlaps = match &b.shape {
             Shape::Polyline { points } => points.iter().any(|p| inside(p.x)),
-            _ => lo < x + length && hi > x,
+            _ => length > 0.0 && lo < x + length && hi > x,
         };
         anyhow::ensure!(
             !overlaps,
