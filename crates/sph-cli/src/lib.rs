@@ -189,6 +189,29 @@ fn version_line() -> String {
     format!("{} (HDF5 {})", env!("CARGO_PKG_VERSION"), hdf5_version())
 }
 
+/// A run stopped by a signal (Ctrl-C, SIGTERM) after writing its final
+/// snapshot: `main` exits with 130 or 143.
+#[derive(Debug)]
+pub struct Interrupted {
+    /// The simulated time it stopped at, s.
+    pub time: f64,
+    /// The run's folder.
+    pub out: PathBuf,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "interrupted at t = {:.4} s; a final snapshot is written. Continue with: sph-cli run --resume {}",
+            self.time,
+            self.out.display()
+        )
+    }
+}
+
+impl std::error::Error for Interrupted {}
+
 /// The version of the HDF5 C library wavesph is linked against.
 pub fn hdf5_version() -> String {
     let (major, minor, release) = hdf5::library_version();
@@ -467,27 +490,34 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
         );
     }
     if summary.exit_state == "interrupted" {
-        eprintln!(
-            "interrupted at t = {:.4} s; a final snapshot is written. Continue with: sph-cli run --resume {}",
-            summary.simulated_time,
-            out.display()
-        );
-    } else if !args.quiet {
-        println!(
-            "{}: {} fluid + {} boundary particles, {} steps to t = {:.4} s in {:.1} s ({:.2e} particle-evaluations/s); output in {}",
-            summary.case,
-            summary.fluid_particles,
-            summary.boundary_particles,
-            summary.steps,
-            summary.simulated_time,
-            summary.wall_seconds,
-            summary.particle_evaluations_per_second,
-            out.display()
-        );
-        if let Some(phases) = &summary.phase_seconds {
-            print!("{}", bench::format_phases(phases, summary.wall_seconds));
+        return Err(Interrupted {
+            time: summary.simulated_time,
+            out: out.clone(),
         }
+        .into());
     }
+    // The summary line even with --quiet, which hides only the progress bar
+    // and the phase breakdown.
+    println!(
+        "{}: {} fluid + {} boundary particles, {} steps to t = {:.4} s in {:.1} s ({:.2e} particle-evaluations/s); output in {}",
+        summary.case,
+        summary.fluid_particles,
+        summary.boundary_particles,
+        summary.steps,
+        summary.simulated_time,
+        summary.wall_seconds,
+        summary.particle_evaluations_per_second,
+        out.display()
+    );
+    if !args.quiet
+        && let Some(phases) = &summary.phase_seconds
+    {
+        print!("{}", bench::format_phases(phases, summary.wall_seconds));
+    }
+    println!(
+        "open {} in ParaView (File > Open, then Apply) to see the particles over time",
+        out.join("snapshots.xdmf").display()
+    );
     Ok(())
 }
 

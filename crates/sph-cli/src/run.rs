@@ -4,7 +4,9 @@ use crate::case::{Case, build};
 use crate::core_probe::{CoreProbes, measure_each_thread};
 use crate::output::lines::LineFiles;
 use crate::output::probes;
-use crate::output::snapshot::{read_restart, snapshot_indices, snapshot_name, write_snapshot};
+use crate::output::snapshot::{
+    CHECKPOINT, read_restart, snapshot_indices, snapshot_name, write_checkpoint, write_snapshot,
+};
 use crate::output::summary::{EarlierTotals, Summary};
 use crate::output::xdmf::{Entry, write_xdmf};
 use crate::stolen_time::{CpuTicks, stolen_share_since};
@@ -78,18 +80,34 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let first_step = run.solver.clock().step;
     let mut failure = None;
     let mut interrupted = false;
+    let mut told = false;
     while run.solver.clock().time < case.time.end {
+        // A stop (Ctrl-C, SIGTERM) takes effect where the next step would
+        // rebuild the neighbours anyway, as a resumed run must: the state
+        // saved there continues bit for bit. Between snapshots it goes to
+        // the checkpoint file, outside the numbered series; at a snapshot
+        // (which forces a rebuild) nothing more is needed.
         if opts.stop.load(Ordering::Relaxed) {
-            // Ctrl-C: a final snapshot, from which --resume continues.
-            if run
-                .entries
-                .last()
-                .is_none_or(|e| e.time < run.solver.clock().time)
-            {
-                write_output(case, dir, &case_text, &mut run)?;
+            if run.solver.next_step_rebuilds_neighbours() {
+                let now = run.solver.clock().time;
+                if run.entries.last().is_none_or(|e| e.time < now)
+                    && let Err(e) = write_checkpoint(
+                        &dir.join("snapshots"),
+                        &run.solver,
+                        &run.flume.bodies,
+                        &case_text,
+                    )
+                {
+                    failure = Some(format!("{e:#}"));
+                    break;
+                }
+                interrupted = true;
+                break;
             }
-            interrupted = true;
-            break;
+            if !told && !opts.quiet {
+                eprintln!("stopping at the next neighbour rebuild, so that --resume is exact ...");
+                told = true;
+            }
         }
         if let Err(e) = run.solver.step(&mut run.flume) {
             failure = Some(e.to_string());
@@ -103,11 +121,17 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
             clock.time, clock.step
         ));
         if clock.time >= run.next_output - 1e-12 || clock.time >= case.time.end {
-            write_output(case, dir, &case_text, &mut run)?;
+            if let Err(e) = write_output(case, dir, &case_text, &mut run) {
+                failure = Some(format!("{e:#}"));
+                break;
+            }
             run.next_output = next_after(case.time.output_interval, clock.time);
             run.next_probe = next_after(case.time.probe_interval(), clock.time);
         } else if clock.time >= run.next_probe - 1e-12 {
-            write_probes(case, &mut run)?;
+            if let Err(e) = write_probes(case, &mut run) {
+                failure = Some(format!("{e:#}"));
+                break;
+            }
             run.next_probe = next_after(case.time.probe_interval(), clock.time);
         }
     }
@@ -192,16 +216,33 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     let Some(&last) = indices.last() else {
         anyhow::bail!("nothing to resume: {} has no snapshots", snap_dir.display());
     };
-    let (solver, flume) = restored(case, &snap_dir, last)?;
-    let n_total = solver.particles().len() + flume.bodies.particles().len();
     let mut entries = Vec::with_capacity(indices.len());
     for &k in &indices {
-        let file = hdf5::File::open(snap_dir.join(snapshot_name(k)))?;
+        let path = snap_dir.join(snapshot_name(k));
+        let time: f64 = hdf5::File::open(&path)
+            .and_then(|f| f.attr("time")?.read_scalar())
+            .with_context(|| format!("reading the time of {}", path.display()))?;
         entries.push(Entry {
-            time: file.attr("time")?.read_scalar()?,
+            time,
             file: snapshot_name(k),
-            count: n_total,
+            count: 0,
         });
+    }
+    // A stopped run's checkpoint, when it is later than the last snapshot.
+    let checkpoint = snap_dir.join(CHECKPOINT);
+    let from_checkpoint = checkpoint.is_file()
+        && hdf5::File::open(&checkpoint)
+            .and_then(|f| f.attr("time")?.read_scalar::<f64>())
+            .is_ok_and(|t| entries.last().is_none_or(|e| t > e.time));
+    let from = if from_checkpoint {
+        checkpoint
+    } else {
+        snap_dir.join(snapshot_name(last))
+    };
+    let (solver, flume) = restored_from(case, &from)?;
+    let n_total = solver.particles().len() + flume.bodies.particles().len();
+    for e in &mut entries {
+        e.count = n_total;
     }
     // Keep the probe rows up to the snapshot, then append.
     let t = solver.clock().time;
@@ -228,10 +269,15 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
 /// the bodies' states, so that stepping on gives the run's own steps bit
 /// for bit.
 pub(crate) fn restored(case: &Case, snap_dir: &Path, index: usize) -> Result<(Solver, Flume)> {
+    restored_from(case, &snap_dir.join(snapshot_name(index)))
+}
+
+/// [`restored`] from the snapshot or checkpoint file at `path`.
+fn restored_from(case: &Case, path: &Path) -> Result<(Solver, Flume)> {
     let built = build(case)?;
     let (mut solver, mut flume) = (built.solver, built.flume);
     let names: Vec<String> = case.bodies.iter().map(|b| b.name.clone()).collect();
-    let restart = read_restart(&snap_dir.join(snapshot_name(index)), &names)?;
+    let restart = read_restart(path, &names)?;
     *solver.particles_mut() = restart.fluid;
     solver.set_clock(restart.clock);
     solver.set_accelerations(restart.last_accel);
@@ -259,6 +305,10 @@ fn earlier_totals(dir: &Path) -> EarlierTotals {
 
 /// Snapshot, index and probe row at the current time.
 fn write_output(case: &Case, dir: &Path, case_text: &str, run: &mut Progress) -> Result<()> {
+    // The probe row first: a run killed between the two resumes from the
+    // snapshot before, dropping the row and writing it again. (The other
+    // way round, the row at the new snapshot would be lost for good.)
+    write_probes(case, run)?;
     let index = run.next_index;
     run.next_index += 1;
     write_snapshot(
@@ -275,8 +325,13 @@ fn write_output(case: &Case, dir: &Path, case_text: &str, run: &mut Progress) ->
         count,
     });
     write_xdmf(dir, &run.entries)?;
-    write_probes(case, run)?;
     run.solver.invalidate_neighbours();
+    // A checkpoint from an earlier stop is behind this snapshot now.
+    let checkpoint = dir.join("snapshots").join(CHECKPOINT);
+    if checkpoint.exists() {
+        std::fs::remove_file(&checkpoint)
+            .with_context(|| format!("removing {}", checkpoint.display()))?;
+    }
     Ok(())
 }
 

@@ -483,6 +483,14 @@ impl Solver {
         self.neighbours.invalidate();
     }
 
+    /// Whether the next step starts with a neighbour rebuild (and re-sort),
+    /// as a run resumed from the present state must: the state a stopped
+    /// run saves so that its resumption repeats the uninterrupted run bit
+    /// for bit. `false` when the positions are to be wrapped first.
+    pub fn next_step_rebuilds_neighbours(&self) -> bool {
+        !self.unwrapped && !self.neighbours.is_valid(&self.particles.pos)
+    }
+
     /// Sets the clock, for a resumed run.
     pub fn set_clock(&mut self, clock: Clock) {
         self.clock = clock;

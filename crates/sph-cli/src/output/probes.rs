@@ -147,15 +147,22 @@ pub fn keep_rows_up_to(path: &std::path::Path, t: f64) -> Result<()> {
     let text = std::fs::read_to_string(path).unwrap_or_default();
     let mut lines = text.lines();
     let header = lines.next().unwrap_or_default();
+    let columns = header.split(',').count();
     let kept: Vec<&str> = std::iter::once(header)
         .chain(lines.filter(|row| {
-            row.split(',')
-                .next()
-                .and_then(|v| v.parse::<f64>().ok())
-                // Rows carry 10 significant digits: allow their rounding.
-                .is_some_and(|time| time <= t + 1e-9 * t.abs() + 1e-12)
+            // A row cut short by a kill has fewer columns: dropped.
+            row.split(',').count() == columns
+                && row
+                    .split(',')
+                    .next()
+                    .and_then(|v| v.parse::<f64>().ok())
+                    // Rows carry 10 significant digits: allow their rounding.
+                    .is_some_and(|time| time <= t + 1e-9 * t.abs() + 1e-12)
         }))
         .collect();
-    std::fs::write(path, kept.join("\n") + "\n")?;
+    // Written aside and renamed, so a kill here leaves the old file whole.
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, kept.join("\n") + "\n")?;
+    std::fs::rename(&tmp, path)?;
     Ok(())
 }

@@ -28,24 +28,88 @@ pub fn write_snapshot(
     bodies: &Bodies,
     case_text: &str,
 ) -> Result<PathBuf> {
-    let path = dir.join(snapshot_name(index));
-    let tmp = dir.join(format!("{}.tmp", snapshot_name(index)));
-    write_file(&tmp, solver, bodies, case_text)
-        .with_context(|| format!("writing {}", tmp.display()))?;
+    write_named(dir, &snapshot_name(index), solver, bodies, case_text)
+}
+
+/// The checkpoint a stopped run leaves between its snapshots
+/// ([`write_checkpoint`]).
+pub const CHECKPOINT: &str = "checkpoint.h5";
+
+/// Writes the state of a run stopped between snapshots as
+/// `dir/checkpoint.h5`: the same fields as a snapshot, outside the
+/// numbered series and the XDMF index, so the resumed run numbers its
+/// snapshots as the uninterrupted one.
+pub fn write_checkpoint(
+    dir: &Path,
+    solver: &Solver,
+    bodies: &Bodies,
+    case_text: &str,
+) -> Result<PathBuf> {
+    write_named(dir, CHECKPOINT, solver, bodies, case_text)
+}
+
+fn write_named(
+    dir: &Path,
+    name: &str,
+    solver: &Solver,
+    bodies: &Bodies,
+    case_text: &str,
+) -> Result<PathBuf> {
+    let path = dir.join(name);
+    let tmp = dir.join(format!("{name}.tmp"));
+    if let Err(e) = write_file(&tmp, solver, bodies, case_text) {
+        // Nothing half-written stays behind; the last good file is untouched.
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e.context(format!("writing {}", tmp.display())));
+    }
     std::fs::rename(&tmp, &path)
         .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
     Ok(path)
 }
 
+/// Creates `path`, writes the snapshot into it and closes it, every error
+/// checked: a full disk fails here, before the rename that would publish
+/// the file under its final name.
 fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) -> Result<()> {
+    if let Some(reason) = injected_write_failure() {
+        anyhow::bail!("{reason}");
+    }
+    let file = hdf5::File::create(path)?;
+    write_contents(&file, solver, bodies, case_text)?;
+    file.flush()?;
+    file.close()?;
+    Ok(())
+}
+
+/// A write failure asked for by `WAVESPH_FAIL_SNAPSHOT_AFTER=N` (test only):
+/// the snapshot writes after the first N fail, as on a full disk.
+fn injected_write_failure() -> Option<String> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static WRITES: AtomicUsize = AtomicUsize::new(0);
+    let limit: usize = std::env::var("WAVESPH_FAIL_SNAPSHOT_AFTER")
+        .ok()?
+        .parse()
+        .ok()?;
+    let n = WRITES.fetch_add(1, Ordering::Relaxed);
+    (n >= limit).then(|| {
+        format!(
+            "injected write failure (WAVESPH_FAIL_SNAPSHOT_AFTER={limit}): No space left on device"
+        )
+    })
+}
+
+fn write_contents(
+    file: &hdf5::File,
+    solver: &Solver,
+    bodies: &Bodies,
+    case_text: &str,
+) -> Result<()> {
     let fluid = solver.particles();
     let solid = bodies.particles();
     let (nf, ns) = (fluid.len(), solid.len());
     let n = nf + ns;
     let pressure = solver.pressures();
     let rho0 = solver.settings().rho0;
-
-    let file = hdf5::File::create(path)?;
     let clock = solver.clock();
     scalar(&file, "time", clock.time)?;
     scalar(&file, "step", clock.step)?;

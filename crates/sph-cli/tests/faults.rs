@@ -1,0 +1,196 @@
+//! Fault injection: a run stopped by SIGINT, SIGTERM or SIGKILL at several
+//! points, then resumed, ends with the same snapshots, dataset by dataset
+//! and bit for bit, and the same `probes.csv`, byte for byte, as a run that
+//! was never stopped; a snapshot write that fails leaves the last good
+//! snapshot and a `summary.json` that says what failed.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+const EXE: &str = env!("CARGO_BIN_EXE_sph-cli");
+
+/// The case: the demo dam break at dx = 0.005 m (800 particles, about
+/// 4,000 steps, 16 snapshots), on one thread.
+fn args(out: &Path) -> Vec<String> {
+    [
+        "demo",
+        "--dx",
+        "0.005",
+        "--threads",
+        "1",
+        "--quiet",
+        "--out",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain([out.display().to_string()])
+    .collect()
+}
+
+fn snapshot_names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("snapshots"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("snap_") && n.ends_with(".h5"))
+        .collect();
+    names.sort();
+    names
+}
+
+/// Every dataset of every group, and the file's scalar attributes, as bits.
+fn contents(path: &Path) -> Vec<(String, Vec<u64>)> {
+    let file = hdf5::File::open(path).unwrap();
+    let mut out = Vec::new();
+    for name in ["time", "step", "evaluations", "dt", "fluid_count"] {
+        if let Ok(a) = file.attr(name) {
+            let v: f64 = a
+                .read_scalar::<f64>()
+                .unwrap_or_else(|_| a.read_scalar::<u64>().map(|u| u as f64).unwrap());
+            out.push((format!("@{name}"), vec![v.to_bits()]));
+        }
+    }
+    let mut groups = vec![file.as_group().unwrap()];
+    while let Some(g) = groups.pop() {
+        for ds in g.datasets().unwrap() {
+            let bits: Vec<u64> = match ds.read_raw::<f64>() {
+                Ok(v) => v.iter().map(|x| x.to_bits()).collect(),
+                Err(_) => ds
+                    .read_raw::<u32>()
+                    .map(|v| v.iter().map(|&x| u64::from(x)).collect())
+                    .unwrap_or_default(),
+            };
+            out.push((ds.name(), bits));
+        }
+        groups.extend(g.groups().unwrap());
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+fn assert_same_run(reference: &Path, resumed: &Path, what: &str) {
+    let (a, b) = (snapshot_names(reference), snapshot_names(resumed));
+    assert_eq!(a, b, "{what}: snapshot numbering");
+    for name in &a {
+        let (x, y) = (
+            contents(&reference.join("snapshots").join(name)),
+            contents(&resumed.join("snapshots").join(name)),
+        );
+        assert_eq!(x.len(), y.len(), "{what}: {name}: datasets");
+        for ((nx, vx), (ny, vy)) in x.iter().zip(&y) {
+            assert_eq!(nx, ny, "{what}: {name}");
+            assert!(vx == vy, "{what}: {name}: dataset {nx} differs");
+        }
+    }
+    let (p, q) = (
+        std::fs::read(reference.join("probes.csv")).unwrap(),
+        std::fs::read(resumed.join("probes.csv")).unwrap(),
+    );
+    assert!(p == q, "{what}: probes.csv differs");
+    assert!(
+        !resumed.join("snapshots/checkpoint.h5").exists(),
+        "{what}: a checkpoint left behind"
+    );
+    let s = sph_cli::output::summary::Summary::read(resumed).unwrap();
+    assert_eq!(s.exit_state, "completed", "{what}");
+}
+
+/// Starts the run, sends `signal` after `delay`, and waits for the process.
+fn stopped_run(out: &Path, signal: &str, delay: Duration) -> std::process::ExitStatus {
+    let mut child = Command::new(EXE).args(args(out)).spawn().unwrap();
+    std::thread::sleep(delay);
+    let pid = child.id().to_string();
+    Command::new("kill")
+        .args([format!("-{signal}"), pid])
+        .status()
+        .unwrap();
+    child.wait().unwrap()
+}
+
+#[test]
+fn a_run_stopped_any_way_resumes_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let reference = tmp.path().join("reference");
+    let started = Instant::now();
+    let ok = Command::new(EXE).args(args(&reference)).status().unwrap();
+    assert!(ok.success());
+    let wall = started.elapsed();
+    for (signal, code) in [("INT", Some(130)), ("TERM", Some(143)), ("KILL", None)] {
+        for fraction in [0.25, 0.5, 0.8] {
+            let what = format!("SIG{signal} at {:.0}% of the run", 100.0 * fraction);
+            let out = tmp.path().join(format!("{signal}-{fraction}"));
+            let status = stopped_run(&out, signal, wall.mul_f64(fraction));
+            if status.success() {
+                // The signal came after the run had finished: nothing to test.
+                eprintln!("{what}: the run had finished");
+                continue;
+            }
+            assert_eq!(status.code(), code, "{what}: exit status {status:?}");
+            if code.is_some() {
+                let s = sph_cli::output::summary::Summary::read(&out).unwrap();
+                assert_eq!(s.exit_state, "interrupted", "{what}");
+            }
+            if snapshot_names(&out).is_empty() {
+                // Killed before the first snapshot: nothing to resume.
+                continue;
+            }
+            let resumed = Command::new(EXE)
+                .args(["run", "--resume"])
+                .arg(&out)
+                .args(["--threads", "1", "--quiet"])
+                .status()
+                .unwrap();
+            assert!(resumed.success(), "{what}: resume");
+            assert_same_run(&reference, &out, &what);
+        }
+    }
+}
+
+/// The fourth snapshot's write fails (as on a full disk): the run stops
+/// with an error that names the file, keeps snapshots 0–2 intact with no
+/// partial file beside them, and writes a `summary.json` that records the
+/// failure; once the disk is "freed", --resume completes it bit for bit.
+#[test]
+fn a_failed_snapshot_write_keeps_the_last_good_state() {
+    let tmp = tempfile::tempdir().unwrap();
+    let reference = tmp.path().join("reference");
+    assert!(
+        Command::new(EXE)
+            .args(args(&reference))
+            .status()
+            .unwrap()
+            .success()
+    );
+    let out = tmp.path().join("full-disk");
+    let o = Command::new(EXE)
+        .args(args(&out))
+        .env("WAVESPH_FAIL_SNAPSHOT_AFTER", "3")
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("snap_000003.h5.tmp"), "{err}");
+    assert!(err.contains("No space left on device"), "{err}");
+    assert_eq!(
+        snapshot_names(&out),
+        ["snap_000000.h5", "snap_000001.h5", "snap_000002.h5"]
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(out.join("snapshots"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let s = sph_cli::output::summary::Summary::read(&out).unwrap();
+    assert_eq!(s.exit_state, "failed");
+    assert!(s.error.unwrap().contains("No space left on device"));
+    let resumed = Command::new(EXE)
+        .args(["run", "--resume"])
+        .arg(&out)
+        .args(["--threads", "1", "--quiet"])
+        .status()
+        .unwrap();
+    assert!(resumed.success());
+    assert_same_run(&reference, &out, "after a failed write");
+}
