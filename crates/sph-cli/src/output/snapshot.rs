@@ -111,11 +111,11 @@ fn write_contents(
     let pressure = solver.pressures();
     let rho0 = solver.settings().rho0;
     let clock = solver.clock();
-    scalar(&file, "time", clock.time)?;
-    scalar(&file, "step", clock.step)?;
-    scalar(&file, "evaluations", clock.evaluations)?;
-    scalar(&file, "dt", solver.last_time_step().map_or(0.0, |t| t.dt))?;
-    scalar(&file, "fluid_count", nf as u64)?;
+    scalar(file, "time", clock.time)?;
+    scalar(file, "step", clock.step)?;
+    scalar(file, "evaluations", clock.evaluations)?;
+    scalar(file, "dt", solver.last_time_step().map_or(0.0, |t| t.dt))?;
+    scalar(file, "fluid_count", nf as u64)?;
     let text: VarLenUnicode = case_text
         .parse()
         .map_err(|e| anyhow::anyhow!("case text: {e:?}"))?;
