@@ -157,10 +157,10 @@ struct CaseArgs {
     #[arg(long, value_name = "DIR")]
     resume: Option<PathBuf>,
     /// Particle spacing, m (overrides fluid.dx; particles are regenerated).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dx: Option<f64>,
     /// End time, s (overrides time.end).
-    #[arg(long = "t-end")]
+    #[arg(long = "t-end", allow_negative_numbers = true)]
     t_end: Option<f64>,
     /// Override any case field: --set fluid.c0=30 (repeatable; the value is JSON).
     #[arg(long = "set", value_name = "PATH=VALUE")]
@@ -232,7 +232,9 @@ fn resolve(args: &CaseArgs) -> Result<case::Case> {
         (None, Some(name)) => case::find_case(name, &cases_dir()).map_err(anyhow::Error::msg)?,
         (None, None) => anyhow::bail!("name a case, or --resume a run"),
     };
-    let (mut c, _) = case::load_case_file(&path)?;
+    // The file's values are checked after the overrides, so that `--set`
+    // and `--dx` can fix a bad one, and the error quotes the value in use.
+    let (mut c, text) = case::load_unchecked(&path)?;
     if let Some(dx) = args.dx {
         c.fluid.dx = dx;
     }
@@ -242,11 +244,13 @@ fn resolve(args: &CaseArgs) -> Result<case::Case> {
     for s in &args.set {
         c = overrides::apply_set(&c, s)?;
     }
-    case::build::check(&c).map_err(|(field, msg)| {
-        anyhow::anyhow!(
-            "{} (after overrides): field `{field}`: {msg}",
-            path.display()
-        )
+    let overridden = args.dx.is_some() || args.t_end.is_some() || !args.set.is_empty();
+    case::check_case(&c, &text, &path).map_err(|e| {
+        if overridden {
+            anyhow::anyhow!("{e} (with the command line's --dx, --t-end and --set applied)")
+        } else {
+            anyhow::Error::new(e)
+        }
     })?;
     Ok(c)
 }
@@ -432,7 +436,14 @@ pub(crate) fn in_pool<R: Send>(
 ) -> Result<R> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
-        builder = builder.num_threads(n);
+        anyhow::ensure!(n > 0, "--threads must be at least 1");
+        let cores = std::thread::available_parallelism().map_or(n, usize::from);
+        if n > cores {
+            eprintln!(
+                "warning: --threads {n} is more than this machine's {cores} cores; using {cores}"
+            );
+        }
+        builder = builder.num_threads(n.min(cores));
     }
     builder
         .build()
@@ -446,6 +457,9 @@ const NOTED_STOLEN_SHARE: f64 = 0.1;
 
 fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
     let case = resolve(&args.case)?;
+    if let Some(w) = low_sound_speed(&case) {
+        eprintln!("{w}");
+    }
     let out = match (&args.case.resume, &args.out) {
         (Some(dir), _) => dir.clone(),
         (None, Some(out)) => out.clone(),
@@ -460,7 +474,12 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
                 .count()
         })
         .unwrap_or(0);
+    if let Some(dir) = &args.case.resume {
+        resume_overrides(&args.case, dir, &case)?;
+    }
     if !resume && old_snapshots > 0 {
+        // Not while another process writes there.
+        let _lock = output::lock::lock_run_dir(&out)?;
         if !args.overwrite {
             anyhow::bail!(
                 "{} already holds a run ({old_snapshots} snapshots). Continue it with --resume {}, write elsewhere with --out, or replace it with --overwrite",
@@ -521,6 +540,106 @@ fn run_with(args: RunArgs, stop: Arc<AtomicBool>) -> Result<()> {
     Ok(())
 }
 
+/// The case's speed scale: free fall over the water's depth, `√(2gD)`, or
+/// the fastest moving wall or body.
+fn speed_scale(case: &case::Case) -> f64 {
+    let g = case.fluid.gravity.length();
+    let depth = case
+        .fill
+        .iter()
+        .map(|f| f.max.y - f.min.y)
+        .fold(0.0, f64::max);
+    let body_speed = case
+        .bodies
+        .iter()
+        .map(|b| match b.motion {
+            case::Motion::Sliding { velocity } => velocity.length(),
+            case::Motion::Sinusoidal(m) => {
+                m.amplitude.length() * 2.0 * std::f64::consts::PI / m.period
+            }
+            _ => b.velocity.length(),
+        })
+        .fold(0.0, f64::max);
+    (2.0 * g * depth).sqrt().max(body_speed)
+}
+
+/// A warning for a sound speed far below the case's speed scale: at
+/// `c0 = 5 u` the density varies by about 4% where the water moves at `u`,
+/// against the 1% that `c0 = 10 u` keeps.
+fn low_sound_speed(case: &case::Case) -> Option<String> {
+    let u = speed_scale(case);
+    (case.fluid.c0 < 5.0 * u).then(|| {
+        format!(
+            "warning: c0 = {} m/s is below 5 × {u:.2} m/s (the speed scale, √(2gD) or the fastest \
+             wall): where the water moves that fast its density varies by more than 4% (10 × keeps \
+             it under 1%)",
+            case.fluid.c0
+        )
+    })
+}
+
+/// What `--resume` may change: a later `--t-end` and `--threads`. Any
+/// other override that changes the case recorded in `dir/case.ron` is
+/// refused, naming the fields; an allowed `--t-end` is written into
+/// `case.ron` and noted in `dir/resume.log`.
+fn resume_overrides(args: &CaseArgs, dir: &Path, case: &case::Case) -> Result<()> {
+    let path = dir.join("case.ron");
+    let (recorded, _) = case::load_case_file(&path)?;
+    if let Some(name) = &args.case
+        && name != &recorded.name
+    {
+        anyhow::bail!(
+            "--resume {} continues its own case `{}` (its case.ron); leave out `{name}`",
+            dir.display(),
+            recorded.name
+        );
+    }
+    let mut same_end = case.clone();
+    same_end.time.end = recorded.time.end;
+    let differs = overrides::differences(&recorded, &same_end)?;
+    if !differs.is_empty() {
+        anyhow::bail!(
+            "--resume {} cannot change the run's physics; these differ from its case.ron: {}. \
+             Start a new run with --out for that",
+            dir.display(),
+            differs.join(", ")
+        );
+    }
+    if case.time.end != recorded.time.end {
+        // Where the run is: its summary's time, or (killed, with none) its
+        // last snapshot's.
+        let snaps = dir.join("snapshots");
+        let last_snapshot = output::snapshot::snapshot_indices(&snaps)
+            .last()
+            .and_then(|&k| {
+                let f = hdf5::File::open(snaps.join(output::snapshot::snapshot_name(k))).ok()?;
+                f.attr("time").ok()?.read_scalar::<f64>().ok()
+            })
+            .unwrap_or(0.0);
+        let now = output::summary::Summary::read(dir)
+            .map_or(0.0, |s| s.simulated_time)
+            .max(last_snapshot);
+        anyhow::ensure!(
+            case.time.end > now,
+            "--t-end {} is not later than the run's present time, {now} s",
+            case.time.end
+        );
+        let text = ron::ser::to_string_pretty(case, ron::ser::PrettyConfig::default())?;
+        std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+        use std::io::Write;
+        let mut log = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(dir.join("resume.log"))?;
+        writeln!(
+            log,
+            "resumed at t = {now} s with --t-end {} (was {})",
+            case.time.end, recorded.time.end
+        )?;
+    }
+    Ok(())
+}
+
 fn check(case: &case::Case) -> Result<()> {
     let resident_before = resident_bytes();
     let built = case::build(case)?;
@@ -534,26 +653,7 @@ fn check(case: &case::Case) -> Result<()> {
     let bodies = &flume.bodies;
     let s = solver.settings();
     let h = s.h();
-    let g = s.gravity.length();
-    let depth = case
-        .fill
-        .iter()
-        .map(|f| f.max.y - f.min.y)
-        .fold(0.0, f64::max);
-    // The speed scale: free fall over the water's depth, or the fastest
-    // moving wall or body.
-    let body_speed = case
-        .bodies
-        .iter()
-        .map(|b| match b.motion {
-            case::Motion::Sliding { velocity } => velocity.length(),
-            case::Motion::Sinusoidal(m) => {
-                m.amplitude.length() * 2.0 * std::f64::consts::PI / m.period
-            }
-            _ => b.velocity.length(),
-        })
-        .fold(0.0, f64::max);
-    let u_ref = (2.0 * g * depth).sqrt().max(body_speed);
+    let u_ref = speed_scale(case);
     let dt = s
         .time_step
         .fixed

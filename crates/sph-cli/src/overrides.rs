@@ -52,3 +52,43 @@ pub fn apply_set(case: &Case, assignment: &str) -> Result<Case> {
     serde_json::from_value(tree)
         .with_context(|| format!("--set {path}={raw}: the case no longer fits its format"))
 }
+
+/// The dot paths of the fields in which `b` differs from `a` (leaves of
+/// their serialised trees), in order.
+pub fn differences(a: &Case, b: &Case) -> Result<Vec<String>> {
+    fn walk(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
+        match (a, b) {
+            (Value::Object(x), Value::Object(y)) => {
+                for (k, va) in x {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    match y.get(k) {
+                        Some(vb) => walk(va, vb, &p, out),
+                        None => out.push(p),
+                    }
+                }
+                for k in y.keys().filter(|k| !x.contains_key(*k)) {
+                    out.push(format!("{path}.{k}"));
+                }
+            }
+            (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+                for (i, (va, vb)) in x.iter().zip(y).enumerate() {
+                    walk(va, vb, &format!("{path}.{i}"), out);
+                }
+            }
+            _ if a != b => out.push(format!("{path} ({a} → {b})")),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        &serde_json::to_value(a)?,
+        &serde_json::to_value(b)?,
+        "",
+        &mut out,
+    );
+    Ok(out)
+}

@@ -66,6 +66,8 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let snap_dir = dir.join("snapshots");
     std::fs::create_dir_all(&snap_dir)
         .with_context(|| format!("creating {}", snap_dir.display()))?;
+    // One process a folder, for the whole run.
+    let _lock = crate::output::lock::lock_run_dir(dir)?;
     let case_text = ron::ser::to_string_pretty(case, ron::ser::PrettyConfig::default())?;
     let mut run = if opts.resume {
         resume(case, dir)?

@@ -194,3 +194,97 @@ fn a_failed_snapshot_write_keeps_the_last_good_state() {
     assert!(resumed.success());
     assert_same_run(&reference, &out, "after a failed write");
 }
+
+/// A second process on a running run's folder is refused with the first
+/// one's PID; once the first is killed its lock is stale and a resume takes
+/// the folder over.
+#[test]
+fn one_process_a_run_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("shared");
+    let mut first = Command::new(EXE)
+        .args(args(&out))
+        .args(["--t-end", "10"])
+        .spawn()
+        .unwrap();
+    let lock = out.join(".lock");
+    let pid = first.id().to_string();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while std::fs::read_to_string(&lock).map_or(true, |t| t.trim() != pid) {
+        assert!(
+            Instant::now() < deadline,
+            "the first run never took the folder"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    for extra in [&["--overwrite"][..], &[]] {
+        let o = Command::new(EXE)
+            .args(args(&out))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(&format!("in use by another wavesph process (PID {pid})")),
+            "{err}"
+        );
+    }
+    let o = Command::new(EXE)
+        .args(["run", "--resume"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("PID {pid}")));
+    first.kill().unwrap();
+    first.wait().unwrap();
+    let o = Command::new(EXE)
+        .args(["run", "--resume"])
+        .arg(&out)
+        .args(["--t-end", "0.05", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// `--resume` refuses an override that changes the physics, naming the
+/// field, and a case name that is not the run's; it allows a later
+/// `--t-end`, which it writes into case.ron and resume.log.
+#[test]
+fn a_resume_refuses_to_change_the_physics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let o = out.to_str().unwrap();
+    sph_cli::run(["sph-cli", "demo", "--t-end", "0.04", "--quiet", "--out", o]).unwrap();
+    for (extra, expected) in [
+        (vec!["--dx", "0.02"], "fluid.dx (0.01 → 0.02)"),
+        (vec!["--set", "fluid.c0=25"], "fluid.c0 (20.0 → 25.0)"),
+        (
+            vec!["--t-end", "0.02"],
+            "not later than the run's present time",
+        ),
+    ] {
+        let mut argv = vec!["sph-cli", "run", "--resume", o];
+        argv.extend(extra);
+        let err = sph_cli::run(argv).unwrap_err();
+        assert!(format!("{err:#}").contains(expected), "{err:#}");
+    }
+    let err = sph_cli::run(["sph-cli", "run", "dambreak", "--resume", o]).unwrap_err();
+    assert!(
+        format!("{err:#}").contains("continues its own case `demo`"),
+        "{err:#}"
+    );
+    // Nothing refused changed the run.
+    let case = std::fs::read_to_string(out.join("case.ron")).unwrap();
+    assert!(case.contains("end: 0.04"), "{case}");
+    sph_cli::run([
+        "sph-cli", "run", "--resume", o, "--t-end", "0.06", "--quiet",
+    ])
+    .unwrap();
+    let case = std::fs::read_to_string(out.join("case.ron")).unwrap();
+    assert!(case.contains("end: 0.06"), "{case}");
+    let log = std::fs::read_to_string(out.join("resume.log")).unwrap();
+    assert!(log.contains("--t-end 0.06 (was 0.04)"), "{log}");
+    let s = sph_cli::output::summary::Summary::read(&out).unwrap();
+    assert!(s.simulated_time >= 0.06 && s.exit_state == "completed");
+}

@@ -48,6 +48,17 @@ fn finite(field: &str, v: DVec2) -> Result<(), Problem> {
 /// Checks everything serde cannot: ranges, geometry, references between
 /// fields. Returns the first problem as (field path, message).
 pub fn check(case: &Case) -> Result<(), Problem> {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_.".contains(c);
+    if case.name.is_empty() || case.name.starts_with('.') || !case.name.chars().all(plain) {
+        return Err((
+            "name".into(),
+            format!(
+                "`{}` is not a plain name (letters, digits, `-`, `_` and `.`, not starting with \
+                 `.`): it names the run's folder, runs/<name>",
+                case.name
+            ),
+        ));
+    }
     case.fluid
         .validate()
         .map_err(|(f, m)| (format!("fluid.{f}"), m))?;
@@ -294,6 +305,17 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
         }
     }
     fluid.id = (0..fluid.pos.len() as u32).collect();
+    anyhow::ensure!(
+        !fluid.pos.is_empty(),
+        "no fluid particles: at dx = {} m the fill regions {} hold none (outside the bodies); \
+         use a smaller dx",
+        case.fluid.dx,
+        case.fill
+            .iter()
+            .map(|f| format!("{}–{}", f.min, f.max))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let mut specs: Vec<BodySpec> = case
         .bodies
         .iter()

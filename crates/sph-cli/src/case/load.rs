@@ -71,18 +71,44 @@ pub fn find_case(name_or_path: &str, cases_dir: &Path) -> Result<PathBuf, String
 
 /// Reads and checks a case file.
 pub fn load_case_file(path: &Path) -> Result<(Case, String), CaseError> {
+    let (case, text) = load_unchecked(path)?;
+    check_case(&case, &text, path)?;
+    Ok((case, text))
+}
+
+/// Reads a case file without checking its values, so that command-line
+/// overrides can fix them first; [`check_case`] checks them after.
+pub fn load_unchecked(path: &Path) -> Result<(Case, String), CaseError> {
     let text = std::fs::read_to_string(path).map_err(|e| CaseError {
         file: path.to_path_buf(),
         position: None,
         field: None,
         message: format!("cannot read it: {e}"),
     })?;
-    let case = parse_case(&text, path)?;
+    let case = parse_unchecked(&text, path)?;
     Ok((case, text))
+}
+
+/// Checks a case's values ([`super::build::check`]); the error names the
+/// field and, where it appears in `text`, its line and column in `file`.
+pub fn check_case(case: &Case, text: &str, file: &Path) -> Result<(), CaseError> {
+    super::build::check(case).map_err(|(field, message)| CaseError {
+        file: file.to_path_buf(),
+        position: field_position(text, &field),
+        field: Some(field),
+        message,
+    })
 }
 
 /// Parses and checks case text; `file` names it in errors.
 pub fn parse_case(text: &str, file: &Path) -> Result<Case, CaseError> {
+    let case = parse_unchecked(text, file)?;
+    check_case(&case, text, file)?;
+    Ok(case)
+}
+
+/// Parses case text into its types, without checking the values.
+fn parse_unchecked(text: &str, file: &Path) -> Result<Case, CaseError> {
     let case: Case = ron::from_str(text).map_err(|e| {
         let field = match &e.code {
             ron::error::Error::NoSuchStructField { found, outer, .. } => Some(
@@ -103,12 +129,6 @@ pub fn parse_case(text: &str, file: &Path) -> Result<Case, CaseError> {
             field,
             message: e.code.to_string(),
         }
-    })?;
-    super::build::check(&case).map_err(|(field, message)| CaseError {
-        file: file.to_path_buf(),
-        position: field_position(text, &field),
-        field: Some(field),
-        message,
     })?;
     Ok(case)
 }

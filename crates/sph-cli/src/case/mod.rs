@@ -4,7 +4,9 @@ pub mod build;
 mod load;
 
 pub use build::{Built, build};
-pub use load::{CaseError, find_case, known_cases, load_case_file, parse_case};
+pub use load::{
+    CaseError, check_case, find_case, known_cases, load_case_file, load_unchecked, parse_case,
+};
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
