@@ -164,7 +164,7 @@ fn a_stop_request_writes_a_final_snapshot_and_can_be_resumed() {
     let out = tmp.path().join("stopped");
     // Set before the run: it stops after its first snapshot, as Ctrl-C would.
     let stop = Arc::new(AtomicBool::new(true));
-    sph_cli::run_until(
+    let err = sph_cli::run_until(
         [
             "sph-cli",
             "demo",
@@ -176,7 +176,13 @@ fn a_stop_request_writes_a_final_snapshot_and_can_be_resumed() {
         ],
         stop,
     )
-    .unwrap();
+    .unwrap_err();
+    // An interruption is an error (the process exits 130 or 143) that says
+    // how to continue.
+    let interrupted = err
+        .downcast_ref::<sph_cli::Interrupted>()
+        .expect("an Interrupted error");
+    assert!(interrupted.to_string().contains("sph-cli run --resume"));
     let summary = read_summary(&out);
     assert_eq!(summary["exit_state"], "interrupted");
     assert!(out.join("snapshots/snap_000000.h5").is_file());
@@ -226,4 +232,70 @@ fn line_probes_and_a_finer_probe_interval_are_written() {
     for r in last {
         assert!(r[4].abs() < 0.1 && r[5].abs() < 0.1, "water at rest: {r:?}");
     }
+}
+
+/// `snapshots.xdmf` against the XDMF model: every topology, geometry and
+/// attribute holds exactly one data item, the polyvertex topology's
+/// included (which meshio needs), and every data item's HDF path names a
+/// dataset of the stated dimensions in the snapshot it points into.
+#[test]
+fn the_xdmf_index_names_datasets_of_the_stated_shape() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("demo");
+    sph_cli::run([
+        "sph-cli",
+        "demo",
+        "--t-end",
+        "0.04",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .unwrap();
+    let xdmf = std::fs::read_to_string(out.join("snapshots.xdmf")).unwrap();
+    let grids = xdmf.matches("<Grid Name=\"t=").count();
+    assert!(grids >= 2, "{xdmf}");
+    for element in ["Topology", "Geometry", "Attribute"] {
+        let opened = xdmf.matches(&format!("<{element} ")).count();
+        let closed = xdmf.matches(&format!("</{element}>")).count();
+        assert_eq!(opened, closed, "every {element} has content");
+        assert!(opened >= grids, "{element} in every grid");
+        // Exactly one DataItem inside each.
+        for body in xdmf.split(&format!("<{element} ")).skip(1) {
+            let inner = body.split(&format!("</{element}>")).next().unwrap();
+            assert_eq!(inner.matches("<DataItem ").count(), 1, "{element}: {inner}");
+        }
+    }
+    let mut items = 0;
+    for part in xdmf.split("<DataItem ").skip(1) {
+        let (attrs, rest) = part.split_once('>').unwrap();
+        let path = rest.split("</DataItem>").next().unwrap();
+        let dims: Vec<usize> = attrs
+            .split("Dimensions=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .map(|d| d.parse().unwrap())
+            .collect();
+        assert!(attrs.contains("Format=\"HDF\""), "{attrs}");
+        let (file, dataset) = path.split_once(':').unwrap();
+        let h5 = hdf5::File::open(out.join(file)).unwrap();
+        let shape = h5.dataset(dataset).unwrap().shape();
+        let elements: usize = shape.iter().product();
+        assert_eq!(
+            elements,
+            dims.iter().product::<usize>(),
+            "{path}: {shape:?} vs {dims:?}"
+        );
+        assert_eq!(shape[0], dims[0], "{path}");
+        items += 1;
+    }
+    assert_eq!(
+        items,
+        grids * 10,
+        "topology, geometry and 8 attributes a grid"
+    );
 }

@@ -135,6 +135,10 @@ fn write_contents(
         a.iter().chain(b).flat_map(|v| [v.x, v.y]).collect()
     };
     dataset1(&g, "id", &ids)?;
+    // The polyvertex topology's connectivity, 0..n, which readers such as
+    // meshio need as a data item (snapshots.xdmf).
+    let vertex: Vec<u32> = (0..n as u32).collect();
+    dataset1(&g, "vertex", &vertex)?;
     dataset1(&g, "kind", &kind)?;
     dataset1(&g, "body", &body)?;
     dataset2(&g, "position", &flat(&fluid.pos, &solid.pos), n)?;

@@ -32,9 +32,12 @@ pub fn write_xdmf(run_dir: &Path, entries: &[Entry]) -> Result<()> {
         };
         let _ = writeln!(x, "      <Grid Name=\"t={}\" GridType=\"Uniform\">", e.time);
         let _ = writeln!(x, "        <Time Value=\"{}\"/>", e.time);
+        // One vertex a particle, with its connectivity as a data item
+        // (meshio reads the topology only from one).
         let _ = writeln!(
             x,
-            "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\"/>"
+            "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\">{}</Topology>",
+            item("vertex", &format!("{n} 1"), "UInt", 4)
         );
         let _ = writeln!(
             x,
@@ -55,11 +58,15 @@ pub fn write_xdmf(run_dir: &Path, entries: &[Entry]) -> Result<()> {
                 item(name, &n.to_string(), ty, prec)
             );
         }
-        let _ = writeln!(
-            x,
-            "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>",
-            item("velocity", &format!("{n} 2"), "Float", 8)
-        );
+        // The positions again as data, for readers of a time series that
+        // take the geometry from its first grid only (meshio).
+        for name in ["velocity", "position"] {
+            let _ = writeln!(
+                x,
+                "        <Attribute Name=\"{name}\" AttributeType=\"Vector\" Center=\"Node\">{}</Attribute>",
+                item(name, &format!("{n} 2"), "Float", 8)
+            );
+        }
         x.push_str("      </Grid>\n");
     }
     x.push_str("    </Grid>\n  </Domain>\n</Xdmf>\n");
