@@ -7,6 +7,7 @@ pub mod bench;
 pub mod case;
 pub mod core_probe;
 pub mod cpu;
+pub mod memory;
 pub mod output;
 pub mod overrides;
 pub mod run;
@@ -165,6 +166,10 @@ struct CaseArgs {
     /// Override any case field: --set fluid.c0=30 (repeatable; the value is JSON).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     set: Vec<String>,
+    /// Run or check a case whose estimated memory is above what this
+    /// machine has available (refused otherwise, before allocating).
+    #[arg(long)]
+    allow_large: bool,
 }
 
 #[derive(Debug, Args)]
@@ -244,6 +249,7 @@ fn resolve(args: &CaseArgs) -> Result<case::Case> {
     for s in &args.set {
         c = overrides::apply_set(&c, s)?;
     }
+    memory::refuse_if_too_large(&c, args.allow_large)?;
     let overridden = args.dx.is_some() || args.t_end.is_some() || !args.set.is_empty();
     case::check_case(&c, &text, &path).map_err(|e| {
         if overridden {
@@ -314,6 +320,7 @@ where
                 dx: args.dx,
                 t_end: None,
                 set: args.set,
+                allow_large: false,
             })?;
             anyhow::ensure!(args.repeat > 0, "--repeat must be at least 1");
             anyhow::ensure!(
@@ -707,8 +714,8 @@ fn check(case: &case::Case) -> Result<()> {
         case.time.end, case.time.output_interval
     );
     println!(
-        "cost        ≈ {:.0} s on {} threads ({:.2e} s a step, measured over {TIMED} steps here)",
-        steps * step_seconds,
+        "cost        ≈ {} on {} threads ({:.2e} s a step, measured over {TIMED} steps here)",
+        memory::duration(steps * step_seconds),
         rayon::current_num_threads(),
         step_seconds
     );

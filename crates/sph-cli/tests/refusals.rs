@@ -94,3 +94,18 @@ fn doubtful_settings_are_warned_about() {
     );
     assert!(err.contains("warning: c0 = 5 m/s is below 5 ×"), "{err}");
 }
+
+/// A case far beyond the machine's memory is refused from its geometry,
+/// before any allocation, with the estimate and the flag that overrides.
+#[test]
+fn a_case_too_large_for_the_machine_is_refused_before_allocating() {
+    for cmd in ["check", "run"] {
+        let (ok, err) = stderr_of(&[cmd, "dambreak", "--dx", "1e-5"]);
+        assert!(!ok);
+        assert!(err.contains("would make about 5.00"), "{err}");
+        assert!(
+            err.contains("TB of memory") && err.contains("--allow-large"),
+            "{err}"
+        );
+    }
+}
