@@ -33,6 +33,16 @@ fn nonsense_cases_are_refused_with_the_field() {
             "is not a plain name",
         ),
         (vec!["demo", "--set", "name=\"\""], "is not a plain name"),
+        (
+            vec![
+                "barge",
+                "--dx",
+                "0.02",
+                "--set",
+                r#"fill=[{"min":[0,0],"max":[8.46,0.9]}]"#,
+            ],
+            "crosses the wall `flume`",
+        ),
     ] {
         let mut argv = args.clone();
         argv.extend(["--out", o, "--quiet"]);

@@ -276,6 +276,56 @@ fn check_overlaps(case: &Case) -> Result<(), Problem> {
             }
         }
     }
+    // Moving bodies among themselves.
+    let moving: Vec<(usize, Vec<DVec2>)> = case
+        .bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| !matches!(b.motion, Motion::Fixed | Motion::Sliding { .. }))
+        .map(|(k, b)| (k, b.shape.boundary_points(dx)))
+        .collect();
+    for (i, (a, pa)) in moving.iter().enumerate() {
+        for (b, pb) in &moving[i + 1..] {
+            let touching = pa
+                .iter()
+                .any(|p| pb.iter().any(|q| (*p - *q).length() < dx));
+            let inside = pb.iter().any(|q| case.bodies[*a].shape.contains(*q))
+                || pa.iter().any(|q| case.bodies[*b].shape.contains(*q));
+            if touching || inside {
+                return Err((
+                    format!("bodies[{b}].shape"),
+                    format!(
+                        "`{}` overlaps `{}`; move them at least dx = {dx} m apart",
+                        case.bodies[*b].name, case.bodies[*a].name
+                    ),
+                ));
+            }
+        }
+    }
+    // A one-sided wall through a fill would put water on its solid side.
+    for b in &case.bodies {
+        if !matches!(b.surface, Surface::SolidLeft | Surface::SolidRight) {
+            continue;
+        }
+        for (j, f) in case.fill.iter().enumerate() {
+            let (lo, hi) = (f.min + DVec2::splat(dx), f.max - DVec2::splat(dx));
+            let crossing = b
+                .shape
+                .boundary_points(dx)
+                .into_iter()
+                .find(|p| p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y);
+            if let Some(p) = crossing {
+                return Err((
+                    format!("fill[{j}]"),
+                    format!(
+                        "the fill {}–{} crosses the wall `{}` (at {p}), so water would start on its \
+                         solid side; end the fill at the wall",
+                        f.min, f.max, b.name
+                    ),
+                ));
+            }
+        }
+    }
     Ok(())
 }
 
@@ -374,4 +424,42 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
     let bbox = GridBox::new(d.min, d.max).with_periodic(d.periodic_x, d.periodic_y);
     let solver = Solver::new(case.fluid.clone(), bbox, fluid)?;
     Ok(Built { solver, flume })
+}
+
+#[cfg(test)]
+mod overlap_tests {
+    use super::*;
+
+    fn barge() -> Case {
+        let path = crate::case::find_case("barge", &crate::cases_dir()).unwrap();
+        crate::case::load_case_file(&path).unwrap().0
+    }
+
+    /// Two floating hulls that overlap, or that come within dx of each
+    /// other, are refused; a second hull well clear is accepted.
+    #[test]
+    fn moving_bodies_may_not_overlap() {
+        let mut c = barge();
+        let hull = c.bodies[1].clone();
+        let shifted = |dx: f64| {
+            let mut h = hull.clone();
+            h.name = "second".into();
+            if let Shape::Box { min, max } = h.shape {
+                h.shape = Shape::Box {
+                    min: min + DVec2::new(dx, 0.0),
+                    max: max + DVec2::new(dx, 0.0),
+                };
+            }
+            h.cog = h.cog.map(|g| g + DVec2::new(dx, 0.0));
+            h
+        };
+        c.bodies.push(shifted(0.1));
+        let (field, msg) = check(&c).unwrap_err();
+        assert_eq!(field, "bodies[2].shape");
+        assert!(msg.contains("overlaps `barge`"), "{msg}");
+        c.bodies[2] = shifted(0.305);
+        assert!(check(&c).unwrap_err().1.contains("at least dx"));
+        c.bodies[2] = shifted(1.0);
+        check(&c).unwrap();
+    }
 }
