@@ -213,8 +213,8 @@ pub fn read_theory(path: &Path) -> Result<Vec<TheoryPoint>> {
 }
 
 /// A free decay's natural period and damping ratio for `response`, from
-/// the run in `dir` (its body column), the frequency sought within a factor
-/// 2.5 of `omega_guess`.
+/// the first half of the run in `dir` (its body column), the frequency
+/// sought within a factor 2.5 of `omega_guess`.
 pub fn decay_of(
     dir: &Path,
     body: &str,
@@ -224,13 +224,18 @@ pub fn decay_of(
     let (h, rows) = read_csv(&dir.join("probes.csv"))?;
     let t = column(&h, &rows, "t")?;
     let s = column(&h, &rows, &response.column(body))?;
-    let fit = fit_damped(&t, &s, omega_guess).with_context(|| {
-        format!(
-            "{}: no damped oscillation in {}",
-            dir.display(),
-            response.name()
-        )
-    })?;
+    let none = || format!("{}: no damped oscillation in {}", dir.display(), response.name());
+    // The record's first half, where the ring-down stands above the noise
+    // (the floating suite's decay runs 8 dry periods and fits the first 4).
+    let t0 = t.first().copied().unwrap_or(0.0);
+    let t1 = t.last().copied().unwrap_or(0.0);
+    let (tw, sw): (Vec<f64>, Vec<f64>) = t
+        .iter()
+        .zip(&s)
+        .filter(|(tk, v)| **tk <= 0.5 * (t0 + t1) && v.is_finite())
+        .map(|(tk, v)| (*tk, *v))
+        .unzip();
+    let fit = fit_damped(&tw, &sw, omega_guess).with_context(none)?;
     Ok((fit.natural_period(), fit.damping_ratio()))
 }
 
@@ -256,8 +261,13 @@ pub fn collect(plan: &Plan, out: &Path, extras: &Extras) -> Result<Vec<Row>> {
         l.dedup();
         l
     };
-    let base = &plan.runs[0].case;
-    let x_body = centre(base, &plan.body).map_or(f64::NAN, |c| c.x);
+    // A body run's case (the twins have no body).
+    let x_body = plan
+        .runs
+        .iter()
+        .find(|r| matches!(r.kind, RunKind::Body { .. }))
+        .and_then(|r| centre(&r.case, &plan.body).ok())
+        .map_or(f64::NAN, |c| c.x);
     let mut md = format!(
         "## Sweep of `{}`: body `{}`\n\nCommand: `{}`\n\n{} points × {} law(s), {} runs with the \
          empty-flume twins. *RAO*: sway and heave amplitude over a_I, roll amplitude over k a_I, \
