@@ -214,10 +214,36 @@ fn start(case: &Case, dir: &Path, case_text: &str) -> Result<Progress> {
 /// have been deleted.
 fn resume(case: &Case, dir: &Path) -> Result<Progress> {
     let snap_dir = dir.join("snapshots");
-    let indices = snapshot_indices(&snap_dir);
-    let Some(&last) = indices.last() else {
-        anyhow::bail!("nothing to resume: {} has no snapshots", snap_dir.display());
+    let mut indices = snapshot_indices(&snap_dir);
+    // The last snapshots that cannot be read back (a disk that failed
+    // under another program, a file cut short) are named, set aside as
+    // `.damaged`, and the run goes on from the one before: it writes them
+    // again.
+    let restored = loop {
+        let Some(&last) = indices.last() else {
+            anyhow::bail!(
+                "nothing to resume: {} has no readable snapshot",
+                snap_dir.display()
+            );
+        };
+        let path = snap_dir.join(snapshot_name(last));
+        match restored_from(case, &path) {
+            Ok(r) => break r,
+            Err(e) => {
+                let aside = path.with_extension("h5.damaged");
+                eprintln!(
+                    "warning: {} cannot be read back ({e:#}); it is kept as {} and the run \
+                     resumes from the snapshot before",
+                    path.display(),
+                    aside.display()
+                );
+                std::fs::rename(&path, &aside)
+                    .with_context(|| format!("setting aside {}", path.display()))?;
+                indices.pop();
+            }
+        }
     };
+    let last = *indices.last().expect("a snapshot was restored");
     let mut entries = Vec::with_capacity(indices.len());
     for &k in &indices {
         let path = snap_dir.join(snapshot_name(k));
@@ -236,12 +262,11 @@ fn resume(case: &Case, dir: &Path) -> Result<Progress> {
         && hdf5::File::open(&checkpoint)
             .and_then(|f| f.attr("time")?.read_scalar::<f64>())
             .is_ok_and(|t| entries.last().is_none_or(|e| t > e.time));
-    let from = if from_checkpoint {
-        checkpoint
+    let (solver, flume) = if from_checkpoint {
+        restored_from(case, &checkpoint)?
     } else {
-        snap_dir.join(snapshot_name(last))
+        restored
     };
-    let (solver, flume) = restored_from(case, &from)?;
     let n_total = solver.particles().len() + flume.bodies.particles().len();
     for e in &mut entries {
         e.count = n_total;

@@ -288,3 +288,41 @@ fn a_resume_refuses_to_change_the_physics() {
     let s = sph_cli::output::summary::Summary::read(&out).unwrap();
     assert!(s.simulated_time >= 0.06 && s.exit_state == "completed");
 }
+
+/// A run killed part way whose last snapshot is then damaged (cut short,
+/// as by a failing disk) resumes from the one before, says so, keeps the
+/// damaged file aside, and still ends bit for bit as the uninterrupted run.
+#[test]
+fn a_damaged_last_snapshot_is_named_and_skipped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let reference = tmp.path().join("reference");
+    let started = Instant::now();
+    assert!(
+        Command::new(EXE)
+            .args(args(&reference))
+            .status()
+            .unwrap()
+            .success()
+    );
+    let wall = started.elapsed();
+    let out = tmp.path().join("damaged");
+    let status = stopped_run(&out, "KILL", wall.mul_f64(0.6));
+    assert!(!status.success(), "killed before the end");
+    let names = snapshot_names(&out);
+    assert!(names.len() >= 2, "{names:?}");
+    let last = out.join("snapshots").join(names.last().unwrap());
+    let bytes = std::fs::read(&last).unwrap();
+    std::fs::write(&last, &bytes[..bytes.len() / 3]).unwrap();
+    let o = Command::new(EXE)
+        .args(["run", "--resume"])
+        .arg(&out)
+        .args(["--threads", "1", "--quiet"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("cannot be read back"), "{err}");
+    assert!(err.contains(names.last().unwrap().as_str()), "{err}");
+    assert!(last.with_extension("h5.damaged").exists());
+    assert_same_run(&reference, &out, "after a damaged snapshot");
+}

@@ -224,7 +224,13 @@ pub fn decay_of(
     let (h, rows) = read_csv(&dir.join("probes.csv"))?;
     let t = column(&h, &rows, "t")?;
     let s = column(&h, &rows, &response.column(body))?;
-    let none = || format!("{}: no damped oscillation in {}", dir.display(), response.name());
+    let none = || {
+        format!(
+            "{}: no damped oscillation in {}",
+            dir.display(),
+            response.name()
+        )
+    };
     // The record's first half, where the ring-down stands above the noise
     // (the floating suite's decay runs 8 dry periods and fits the first 4).
     let t0 = t.first().copied().unwrap_or(0.0);
