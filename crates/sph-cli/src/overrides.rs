@@ -11,9 +11,13 @@ pub fn apply_set(case: &Case, assignment: &str) -> Result<Case> {
     let (path, raw) = assignment
         .split_once('=')
         .ok_or_else(|| anyhow!("--set `{assignment}` must look like path.to.field=value"))?;
-    let value: Value = serde_json::from_str(raw.trim())
-        .or_else(|_| serde_json::from_str(&format!("\"{}\"", raw.trim())))
-        .with_context(|| format!("--set {path}: cannot read the value `{raw}`"))?;
+    let json: Option<Value> = serde_json::from_str(raw.trim()).ok();
+    let as_text = json.is_none();
+    let value: Value = match json {
+        Some(v) => v,
+        None => serde_json::from_str(&format!("\"{}\"", raw.trim()))
+            .with_context(|| format!("--set {path}: cannot read the value `{raw}`"))?,
+    };
     let mut tree = serde_json::to_value(case)?;
     let mut node = &mut tree;
     let mut walked = Vec::new();
@@ -49,8 +53,23 @@ pub fn apply_set(case: &Case, assignment: &str) -> Result<Case> {
         walked.push(key);
     }
     *node = value;
-    serde_json::from_value(tree)
-        .with_context(|| format!("--set {path}={raw}: the case no longer fits its format"))
+    serde_json::from_value(tree).map_err(|e| {
+        // The field's wants, without serde's "invalid type: string …" for a
+        // bare word that was read as text.
+        let wants = e
+            .to_string()
+            .split_once("expected ")
+            .map_or_else(|| e.to_string(), |(_, w)| format!("expected {w}"));
+        if as_text {
+            anyhow!(
+                "--set {path}={raw}: `{}` is not a value `{path}` takes ({wants}); values are \
+                 JSON: a number, true/false, \"text\", [a, list] or {{\"Variant\": {{…}}}}",
+                raw.trim()
+            )
+        } else {
+            anyhow!("--set {path}={raw}: not a value `{path}` takes: {e}")
+        }
+    })
 }
 
 /// The dot paths of the fields in which `b` differs from `a` (leaves of
