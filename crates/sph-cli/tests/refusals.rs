@@ -20,9 +20,11 @@ fn nonsense_cases_are_refused_with_the_field() {
     let o = out.to_str().unwrap();
     for (args, expected) in [
         (vec!["demo", "--dx", "5"], "no fluid particles: at dx = 5 m"),
+        // A bundled case is named by its place in the repository, with the
+        // line and column, not by the folder the binary was built in.
         (
             vec!["demo", "--dx", "-0.01"],
-            "field `fluid.dx`: must be finite and positive, got -0.01",
+            "cases/demo.ron:7:13: field `fluid.dx`: must be finite and positive, got -0.01",
         ),
         (
             vec!["demo", "--set", "name=\"../../x\""],

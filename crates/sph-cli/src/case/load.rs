@@ -17,9 +17,21 @@ pub struct CaseError {
     pub message: String,
 }
 
+/// How a case file is named in messages: a bundled case as
+/// `cases/<name>.ron`, not by the folder it was built in; any
+/// other file by its path as given.
+pub fn shown(file: &Path) -> String {
+    let bundled = crate::cases_dir().canonicalize().ok().and_then(|dir| {
+        let full = file.canonicalize().ok()?;
+        let rel = full.strip_prefix(&dir).ok()?.to_path_buf();
+        Some(format!("cases/{}", rel.display()))
+    });
+    bundled.unwrap_or_else(|| file.display().to_string())
+}
+
 impl fmt::Display for CaseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
+        write!(f, "{}", shown(&self.file))?;
         if let Some((line, col)) = self.position {
             write!(f, ":{line}:{col}")?;
         }

@@ -6,6 +6,7 @@ mod load;
 pub use build::{Built, build};
 pub use load::{
     CaseError, check_case, find_case, known_cases, load_case_file, load_unchecked, parse_case,
+    shown,
 };
 
 use glam::DVec2;

@@ -233,7 +233,7 @@ fn make_plan(args: &SweepArgs, command: String) -> Result<Plan> {
         yes: args.yes,
         command,
     })
-    .with_context(|| format!("planning the sweep of {}", path.display()))
+    .with_context(|| format!("planning the sweep of {}", crate::case::shown(&path)))
 }
 
 /// Runs one planned run, keeping its error in the run's folder for the
