@@ -117,6 +117,7 @@ fn a_run_stopped_any_way_resumes_bit_for_bit() {
     assert!(ok.success());
     let wall = started.elapsed();
     for (signal, code) in [("INT", Some(130)), ("TERM", Some(143)), ("KILL", None)] {
+        let mut resumed_runs = 0;
         for fraction in [0.25, 0.5, 0.8] {
             let what = format!("SIG{signal} at {:.0}% of the run", 100.0 * fraction);
             let out = tmp.path().join(format!("{signal}-{fraction}"));
@@ -143,7 +144,13 @@ fn a_run_stopped_any_way_resumes_bit_for_bit() {
                 .unwrap();
             assert!(resumed.success(), "{what}: resume");
             assert_same_run(&reference, &out, &what);
+            resumed_runs += 1;
         }
+        // The test compares something for each signal.
+        assert!(
+            resumed_runs > 0,
+            "SIG{signal}: no stop landed inside the run"
+        );
     }
 }
 
@@ -296,17 +303,22 @@ fn a_resume_refuses_to_change_the_physics() {
 fn a_damaged_last_snapshot_is_named_and_skipped() {
     let tmp = tempfile::tempdir().unwrap();
     let reference = tmp.path().join("reference");
-    let started = Instant::now();
-    assert!(
-        Command::new(EXE)
-            .args(args(&reference))
-            .status()
-            .unwrap()
-            .success()
-    );
-    let wall = started.elapsed();
+    let ok = Command::new(EXE).args(args(&reference)).status().unwrap();
+    assert!(ok.success());
     let out = tmp.path().join("damaged");
-    let status = stopped_run(&out, "KILL", wall.mul_f64(0.6));
+    // Killed once it has written four snapshots (of 16), however fast the
+    // machine is.
+    let mut child = Command::new(EXE).args(args(&out)).spawn().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let written = |out: &Path| {
+        std::fs::read_dir(out.join("snapshots")).map_or(0, |_| snapshot_names(out).len())
+    };
+    while written(&out) < 4 {
+        assert!(Instant::now() < deadline, "no snapshots written");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
     assert!(!status.success(), "killed before the end");
     let names = snapshot_names(&out);
     assert!(names.len() >= 2, "{names:?}");
