@@ -311,7 +311,12 @@ where
             }
             Ok(())
         }
-        Command::Check(args) => check(&resolve(&args)?),
+        // On a pool of its own, as a run is, so that its timed steps cost
+        // what a run's do.
+        Command::Check(args) => {
+            let case = resolve(&args)?;
+            in_pool(None, || check(&case))
+        }
         Command::Run(args) => run_with(args, stop),
         Command::Bench(args) => {
             let case = resolve(&CaseArgs {
@@ -654,9 +659,17 @@ fn check(case: &case::Case) -> Result<()> {
     // One step to allocate every buffer, then a few on the clock.
     bench::time_steps(&mut solver, &mut flume, 1, 0)?;
     let resident_after = resident_bytes();
-    const TIMED: u64 = 3;
-    let timed = bench::time_steps(&mut solver, &mut flume, 0, TIMED)?;
-    let step_seconds = timed.wall_seconds / TIMED as f64;
+    // The median of single steps, timed for at least 5 steps and 0.3 s
+    // (at most 200): three steps on the clock read up to 1.6 times apart
+    // from one call to the next on a shared machine.
+    let mut times = Vec::new();
+    let started = std::time::Instant::now();
+    while times.len() < 200 && (times.len() < 5 || started.elapsed().as_secs_f64() < 0.3) {
+        times.push(bench::time_steps(&mut solver, &mut flume, 0, 1)?.wall_seconds);
+    }
+    times.sort_by(f64::total_cmp);
+    let timed_steps = times.len();
+    let step_seconds = times[timed_steps / 2];
     let bodies = &flume.bodies;
     let s = solver.settings();
     let h = s.h();
@@ -714,7 +727,7 @@ fn check(case: &case::Case) -> Result<()> {
         case.time.end, case.time.output_interval
     );
     println!(
-        "cost        ≈ {} on {} threads ({:.2e} s a step, measured over {TIMED} steps here)",
+        "cost        ≈ {} on {} threads ({:.2e} s a step, the median of {timed_steps} steps here)",
         memory::duration(steps * step_seconds),
         rayon::current_num_threads(),
         step_seconds
