@@ -664,8 +664,21 @@ fn check(case: &case::Case) -> Result<()> {
     // from one call to the next on a shared machine.
     let mut times = Vec::new();
     let started = std::time::Instant::now();
+    let mut blew_up = None;
     while times.len() < 200 && (times.len() < 5 || started.elapsed().as_secs_f64() < 0.3) {
-        times.push(bench::time_steps(&mut solver, &mut flume, 0, 1)?.wall_seconds);
+        match bench::time_steps(&mut solver, &mut flume, 0, 1) {
+            Ok(t) => times.push(t.wall_seconds),
+            // A case that fails within its first steps is worth knowing
+            // about; the estimate uses the steps before.
+            Err(e) if !times.is_empty() => {
+                blew_up = Some(format!("{e:#}"));
+                break;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    if let Some(e) = &blew_up {
+        eprintln!("warning: the case failed while check timed its steps: {e}");
     }
     times.sort_by(f64::total_cmp);
     let timed_steps = times.len();

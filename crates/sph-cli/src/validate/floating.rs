@@ -362,6 +362,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             let case = tank(f, runner.case(f.case, dx, &[])?, force_law)?;
             crate::case::build::check(&case)
                 .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", f.case))?;
+            // The spacing in use, which `--set fluid.dx=…` may have changed.
+            let dx = case.fluid.dx;
             let label = format!("{}-decay-{law}-{dx}", f.case);
             let Some((dir, _)) = runner.run_or_record(&label, &case, &mut checks)? else {
                 continue;

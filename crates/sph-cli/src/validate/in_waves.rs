@@ -421,6 +421,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             Tier::Full => f.dx.1,
         };
         let mut base = runner.case(f.case, dx, &["time.output_interval=1.0"])?;
+        // The spacing in use, which `--set fluid.dx=…` may have changed.
+        let dx = base.fluid.dx;
         let (wave, target) = wave_of(&base)?;
         let period = TAU / wave.omega;
         let x_body = |c: &Case| centre(c, f.body).map(|c| c.x);
