@@ -20,6 +20,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+/// How long a stopped run steps on, at most, looking for a step that
+/// rebuilds the neighbour lists anyway (where its state resumes exactly).
+const STOP_WAIT: std::time::Duration = std::time::Duration::from_secs(10);
+
 /// Options of one run.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -83,6 +87,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let mut failure = None;
     let mut interrupted = false;
     let mut told = false;
+    let mut stop_asked: Option<Instant> = None;
     while run.solver.clock().time < case.time.end {
         // A stop (Ctrl-C, SIGTERM) takes effect where the next step would
         // rebuild the neighbours anyway, as a resumed run must: the state
@@ -90,7 +95,21 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         // the checkpoint file, outside the numbered series; at a snapshot
         // (which forces a rebuild) nothing more is needed.
         if opts.stop.load(Ordering::Relaxed) {
-            if run.solver.next_step_rebuilds_neighbours() {
+            let asked = *stop_asked.get_or_insert_with(Instant::now);
+            // A slow flow may not use up its skin for a long while; a
+            // scheduler's grace period (Slurm's is 30 s) is not to be
+            // waited out. Past it the state is saved anyway: the resumed
+            // run then rebuilds its lists earlier than an uninterrupted one
+            // and matches it to rounding, not bit for bit.
+            let waited_out = asked.elapsed() > STOP_WAIT;
+            if waited_out && !opts.quiet {
+                eprintln!(
+                    "no neighbour rebuild within {} s: saving now; the resumed run will match an \
+                     uninterrupted one to rounding, not bit for bit",
+                    STOP_WAIT.as_secs()
+                );
+            }
+            if waited_out || run.solver.next_step_rebuilds_neighbours() {
                 let now = run.solver.clock().time;
                 if run.entries.last().is_none_or(|e| e.time < now)
                     && let Err(e) = write_checkpoint(
