@@ -96,6 +96,16 @@ fn assert_same_run(reference: &Path, resumed: &Path, what: &str) {
     assert_eq!(s.exit_state, "completed", "{what}");
 }
 
+/// `sph-cli run --resume out` on one thread, as the runs here are made.
+fn resume(out: &Path) -> std::process::Output {
+    Command::new(EXE)
+        .args(["run", "--resume"])
+        .arg(out)
+        .args(["--threads", "1", "--quiet"])
+        .output()
+        .unwrap()
+}
+
 /// Starts the run, sends `signal` after `delay`, and waits for the process.
 fn stopped_run(out: &Path, signal: &str, delay: Duration) -> std::process::ExitStatus {
     let mut child = Command::new(EXE).args(args(out)).spawn().unwrap();
@@ -136,13 +146,7 @@ fn a_run_stopped_any_way_resumes_bit_for_bit() {
                 // Killed before the first snapshot: nothing to resume.
                 continue;
             }
-            let resumed = Command::new(EXE)
-                .args(["run", "--resume"])
-                .arg(&out)
-                .args(["--threads", "1", "--quiet"])
-                .status()
-                .unwrap();
-            assert!(resumed.success(), "{what}: resume");
+            assert!(resume(&out).status.success(), "{what}: resume");
             assert_same_run(&reference, &out, &what);
             resumed_runs += 1;
         }
@@ -192,13 +196,7 @@ fn a_failed_snapshot_write_keeps_the_last_good_state() {
     let s = sph_cli::output::summary::Summary::read(&out).unwrap();
     assert_eq!(s.exit_state, "failed");
     assert!(s.error.unwrap().contains("No space left on device"));
-    let resumed = Command::new(EXE)
-        .args(["run", "--resume"])
-        .arg(&out)
-        .args(["--threads", "1", "--quiet"])
-        .status()
-        .unwrap();
-    assert!(resumed.success());
+    assert!(resume(&out).status.success());
     assert_same_run(&reference, &out, "after a failed write");
 }
 
@@ -325,12 +323,7 @@ fn a_damaged_last_snapshot_is_named_and_skipped() {
     let last = out.join("snapshots").join(names.last().unwrap());
     let bytes = std::fs::read(&last).unwrap();
     std::fs::write(&last, &bytes[..bytes.len() / 3]).unwrap();
-    let o = Command::new(EXE)
-        .args(["run", "--resume"])
-        .arg(&out)
-        .args(["--threads", "1", "--quiet"])
-        .output()
-        .unwrap();
+    let o = resume(&out);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("cannot be read back"), "{err}");

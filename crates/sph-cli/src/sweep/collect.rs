@@ -41,6 +41,23 @@ pub struct Row {
     pub responses: Vec<(f64, f64)>,
 }
 
+impl Row {
+    /// A row with its status and no figures (NaN).
+    fn empty(plan: &Plan, run: &PlannedRun, point: usize, status: String) -> Self {
+        Row {
+            point,
+            law: law_of(run),
+            period: plan.points[point].period,
+            status,
+            incident_at_body: f64::NAN,
+            incident_upstream: f64::NAN,
+            reflection: f64::NAN,
+            transmission: f64::NAN,
+            responses: vec![(f64::NAN, f64::NAN); plan.responses.len()],
+        }
+    }
+}
+
 /// A potential-flow point: period, response, RAO and lag (deg).
 pub type TheoryPoint = (f64, Response, f64, f64);
 
@@ -66,17 +83,7 @@ fn law_of(run: &PlannedRun) -> String {
 /// The figures of one body run against its twin.
 fn figures(plan: &Plan, out: &Path, run: &PlannedRun, point: usize) -> Result<Row> {
     let p = &plan.points[point];
-    let mut row = Row {
-        point,
-        law: law_of(run),
-        period: p.period,
-        status: status_of(&out.join(&run.label)),
-        incident_at_body: f64::NAN,
-        incident_upstream: f64::NAN,
-        reflection: f64::NAN,
-        transmission: f64::NAN,
-        responses: vec![(f64::NAN, f64::NAN); plan.responses.len()],
-    };
+    let mut row = Row::empty(plan, run, point, status_of(&out.join(&run.label)));
     let twin = p.empty.as_deref().context("no empty twin")?;
     let twin_status = status_of(&out.join(twin));
     if row.status != "ok" {
@@ -131,19 +138,8 @@ pub fn rows(plan: &Plan, out: &Path) -> Vec<Row> {
         .iter()
         .filter_map(|run| match &run.kind {
             RunKind::Body { point, .. } => {
-                Some(figures(plan, out, run, *point).unwrap_or_else(|e| Row {
-                    status: format!("analysis failed: {e:#}"),
-                    ..Row {
-                        point: *point,
-                        law: law_of(run),
-                        period: plan.points[*point].period,
-                        status: String::new(),
-                        incident_at_body: f64::NAN,
-                        incident_upstream: f64::NAN,
-                        reflection: f64::NAN,
-                        transmission: f64::NAN,
-                        responses: vec![(f64::NAN, f64::NAN); plan.responses.len()],
-                    }
+                Some(figures(plan, out, run, *point).unwrap_or_else(|e| {
+                    Row::empty(plan, run, *point, format!("analysis failed: {e:#}"))
                 }))
             }
             RunKind::Empty => None,
