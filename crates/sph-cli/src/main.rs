@@ -5,8 +5,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 fn main() -> ExitCode {
     // Ctrl-C (SIGINT) and SIGTERM (what `timeout`, Slurm and `docker stop`
-    // send) stop a run at its next neighbour rebuild, with a final snapshot
-    // from which `--resume` continues bit for bit.
+    // send) stop a run at the end of its step, with a checkpoint from which
+    // `--resume` continues bit for bit.
     let stop = Arc::new(AtomicBool::new(false));
     let terminated = Arc::new(AtomicBool::new(false));
     for (signal, flag) in [(SIGINT, &stop), (SIGTERM, &stop), (SIGTERM, &terminated)] {

@@ -20,10 +20,6 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-/// How long a stopped run steps on, at most, looking for a step that
-/// rebuilds the neighbour lists anyway (where its state resumes exactly).
-const STOP_WAIT: std::time::Duration = std::time::Duration::from_secs(10);
-
 /// Options of one run.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -86,49 +82,27 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
     let first_step = run.solver.clock().step;
     let mut failure = None;
     let mut interrupted = false;
-    let mut told = false;
-    let mut stop_asked: Option<Instant> = None;
     while run.solver.clock().time < case.time.end {
-        // A stop (Ctrl-C, SIGTERM) takes effect where the next step would
-        // rebuild the neighbours anyway, as a resumed run must: the state
-        // saved there continues bit for bit. Between snapshots it goes to
-        // the checkpoint file, outside the numbered series; at a snapshot
-        // (which forces a rebuild) nothing more is needed.
+        // A stop (Ctrl-C, SIGTERM) takes effect at the end of the step. Between
+        // snapshots the state goes to the checkpoint file, outside the
+        // numbered series, with the positions the neighbour list was built
+        // at, so the resumed run builds the same list and goes on bit for
+        // bit; at a snapshot nothing more is needed.
         if opts.stop.load(Ordering::Relaxed) {
-            let asked = *stop_asked.get_or_insert_with(Instant::now);
-            // A slow flow may not use up its skin for a long while; a
-            // scheduler's grace period (Slurm's is 30 s) is not to be
-            // waited out. Past it the state is saved anyway: the resumed
-            // run then rebuilds its lists earlier than an uninterrupted one
-            // and matches it to rounding, not bit for bit.
-            let waited_out = asked.elapsed() > STOP_WAIT;
-            if waited_out && !opts.quiet {
-                eprintln!(
-                    "no neighbour rebuild within {} s: saving now; the resumed run will match an \
-                     uninterrupted one to rounding, not bit for bit",
-                    STOP_WAIT.as_secs()
-                );
-            }
-            if waited_out || run.solver.next_step_rebuilds_neighbours() {
-                let now = run.solver.clock().time;
-                if run.entries.last().is_none_or(|e| e.time < now)
-                    && let Err(e) = write_checkpoint(
-                        &dir.join("snapshots"),
-                        &run.solver,
-                        &run.flume.bodies,
-                        &case_text,
-                    )
-                {
-                    failure = Some(format!("{e:#}"));
-                    break;
-                }
-                interrupted = true;
+            let now = run.solver.clock().time;
+            if run.entries.last().is_none_or(|e| e.time < now)
+                && let Err(e) = write_checkpoint(
+                    &dir.join("snapshots"),
+                    &run.solver,
+                    &run.flume.bodies,
+                    &case_text,
+                )
+            {
+                failure = Some(format!("{e:#}"));
                 break;
             }
-            if !told && !opts.quiet {
-                eprintln!("stopping at the next neighbour rebuild, so that --resume is exact ...");
-                told = true;
-            }
+            interrupted = true;
+            break;
         }
         if let Err(e) = run.solver.step(&mut run.flume) {
             failure = Some(e.to_string());
@@ -329,6 +303,15 @@ fn restored_from(case: &Case, path: &Path) -> Result<(Solver, Flume)> {
     solver.set_accelerations(restart.last_accel);
     flume.bodies.restore(restart.clock.time, &restart.bodies);
     flume.bodies.set_last_accelerations(&restart.body_accel);
+    if let Some(reference) = &restart.neighbour_reference
+        && !solver.restore_neighbours(reference)?
+    {
+        eprintln!(
+            "warning: {} keeps a neighbour list that does not fit its particles; the run \
+             rebuilds it and matches an uninterrupted one to rounding, not bit for bit",
+            path.display()
+        );
+    }
     Ok((solver, flume))
 }
 

@@ -126,6 +126,8 @@ fn a_run_stopped_any_way_resumes_bit_for_bit() {
     let ok = Command::new(EXE).args(args(&reference)).status().unwrap();
     assert!(ok.success());
     let wall = started.elapsed();
+    // Stops between neighbour rebuilds, whose checkpoint keeps the list.
+    let mut kept_lists = 0;
     for (signal, code) in [("INT", Some(130)), ("TERM", Some(143)), ("KILL", None)] {
         let mut resumed_runs = 0;
         for fraction in [0.25, 0.5, 0.8] {
@@ -141,6 +143,15 @@ fn a_run_stopped_any_way_resumes_bit_for_bit() {
             if code.is_some() {
                 let s = sph_cli::output::summary::Summary::read(&out).unwrap();
                 assert_eq!(s.exit_state, "interrupted", "{what}");
+                let checkpoint = out.join("snapshots/checkpoint.h5");
+                if checkpoint.exists()
+                    && hdf5::File::open(&checkpoint)
+                        .unwrap()
+                        .dataset("state/neighbour_reference")
+                        .is_ok()
+                {
+                    kept_lists += 1;
+                }
             }
             if snapshot_names(&out).is_empty() {
                 // Killed before the first snapshot: nothing to resume.
@@ -156,6 +167,10 @@ fn a_run_stopped_any_way_resumes_bit_for_bit() {
             "SIG{signal}: no stop landed inside the run"
         );
     }
+    // A stop lands between rebuilds far more often than on one (the demo
+    // rebuilds every few steps): the exact resumption from a kept list
+    // was tested.
+    assert!(kept_lists > 0, "no stop landed between neighbour rebuilds");
 }
 
 /// The fourth snapshot's write fails (as on a full disk): the run stops

@@ -491,6 +491,35 @@ impl Solver {
         !self.unwrapped && !self.neighbours.is_valid(&self.particles.pos)
     }
 
+    /// The positions the neighbour list was built at, when the next step
+    /// keeps that list (`None` when it rebuilds it anyway). A run stopped
+    /// between rebuilds saves them, and [`Solver::restore_neighbours`] builds
+    /// the same list from them, so that the resumed run repeats the
+    /// uninterrupted one bit for bit.
+    pub fn kept_neighbour_reference(&self) -> Option<&[DVec2]> {
+        (!self.next_step_rebuilds_neighbours() && !self.unwrapped)
+            .then(|| self.neighbours.reference())
+    }
+
+    /// Builds the neighbour list at `reference`, the positions
+    /// [`Solver::kept_neighbour_reference`] returned when the state was
+    /// saved, after the particles were restored in their saved order: the
+    /// same grid and list as when they were built (a build depends only on
+    /// the positions and their order). Returns `false`, leaving the list to
+    /// be rebuilt at the next step, when `reference` does not fit: a
+    /// different count, or positions the skin no longer covers.
+    pub fn restore_neighbours(&mut self, reference: &[DVec2]) -> Result<bool, FluidError> {
+        if reference.len() != self.particles.len() {
+            return Ok(false);
+        }
+        self.neighbours
+            .rebuild(reference)
+            .map_err(|e| self.neighbour_error(e))?;
+        // The particles were saved inside the box: nothing to wrap.
+        self.unwrapped = false;
+        Ok(self.neighbours.is_valid(&self.particles.pos))
+    }
+
     /// Sets the clock, for a resumed run.
     pub fn set_clock(&mut self, clock: Clock) {
         self.clock = clock;

@@ -28,7 +28,9 @@ pub fn write_snapshot(
     bodies: &Bodies,
     case_text: &str,
 ) -> Result<PathBuf> {
-    write_named(dir, &snapshot_name(index), solver, bodies, case_text)
+    // A snapshot forces a neighbour rebuild at the next step (run.rs), so
+    // it keeps no neighbour list.
+    write_named(dir, &snapshot_name(index), solver, bodies, case_text, false)
 }
 
 /// The checkpoint a stopped run leaves between its snapshots
@@ -38,14 +40,17 @@ pub const CHECKPOINT: &str = "checkpoint.h5";
 /// Writes the state of a run stopped between snapshots as
 /// `dir/checkpoint.h5`: the same fields as a snapshot, outside the
 /// numbered series and the XDMF index, so the resumed run numbers its
-/// snapshots as the uninterrupted one.
+/// snapshots as the uninterrupted one. It also keeps the positions the
+/// neighbour list was built at, when the next step would keep that list
+/// (`/state/neighbour_reference`), so that the resumed run builds the same
+/// list and repeats the uninterrupted one bit for bit.
 pub fn write_checkpoint(
     dir: &Path,
     solver: &Solver,
     bodies: &Bodies,
     case_text: &str,
 ) -> Result<PathBuf> {
-    write_named(dir, CHECKPOINT, solver, bodies, case_text)
+    write_named(dir, CHECKPOINT, solver, bodies, case_text, true)
 }
 
 fn write_named(
@@ -54,10 +59,11 @@ fn write_named(
     solver: &Solver,
     bodies: &Bodies,
     case_text: &str,
+    with_neighbours: bool,
 ) -> Result<PathBuf> {
     let path = dir.join(name);
     let tmp = dir.join(format!("{name}.tmp"));
-    if let Err(e) = write_file(&tmp, solver, bodies, case_text) {
+    if let Err(e) = write_file(&tmp, solver, bodies, case_text, with_neighbours) {
         // Nothing half-written stays behind; the last good file is untouched.
         let _ = std::fs::remove_file(&tmp);
         return Err(e.context(format!("writing {}", tmp.display())));
@@ -70,12 +76,18 @@ fn write_named(
 /// Creates `path`, writes the snapshot into it and closes it, every error
 /// checked: a full disk fails here, before the rename that would publish
 /// the file under its final name.
-fn write_file(path: &Path, solver: &Solver, bodies: &Bodies, case_text: &str) -> Result<()> {
+fn write_file(
+    path: &Path,
+    solver: &Solver,
+    bodies: &Bodies,
+    case_text: &str,
+    with_neighbours: bool,
+) -> Result<()> {
     if let Some(reason) = injected_write_failure() {
         anyhow::bail!("{reason}");
     }
     let file = hdf5::File::create(path)?;
-    write_contents(&file, solver, bodies, case_text)?;
+    write_contents(&file, solver, bodies, case_text, with_neighbours)?;
     file.flush()?;
     file.close()?;
     Ok(())
@@ -103,6 +115,7 @@ fn write_contents(
     solver: &Solver,
     bodies: &Bodies,
     case_text: &str,
+    with_neighbours: bool,
 ) -> Result<()> {
     let fluid = solver.particles();
     let solid = bodies.particles();
@@ -165,6 +178,13 @@ fn write_contents(
     let accel = solver.accelerations();
     let flat_accel: Vec<f64> = accel.iter().flat_map(|v| [v.x, v.y]).collect();
     dataset2(&state, "last_fluid_acceleration", &flat_accel, accel.len())?;
+    if let Some(reference) = solver
+        .kept_neighbour_reference()
+        .filter(|_| with_neighbours)
+    {
+        let flat: Vec<f64> = reference.iter().flat_map(|v| [v.x, v.y]).collect();
+        dataset2(&state, "neighbour_reference", &flat, reference.len())?;
+    }
 
     let bg = file.create_group("bodies")?;
     for b in bodies.bodies() {
@@ -199,6 +219,9 @@ pub struct Restart {
     pub body_accel: Vec<(DVec2, f64)>,
     /// The clock at the snapshot.
     pub clock: Clock,
+    /// The positions the neighbour list was built at, which the next step
+    /// keeps (a checkpoint between rebuilds; `None` in a snapshot).
+    pub neighbour_reference: Option<Vec<DVec2>>,
 }
 
 /// Reads snapshot `path` for a restart; `names` are the case's bodies in order.
@@ -235,6 +258,17 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
         .chunks_exact(2)
         .map(|c| DVec2::new(c[0], c[1]))
         .collect();
+    let neighbour_reference = match state.dataset("neighbour_reference") {
+        Ok(ds) => {
+            let raw: Vec<f64> = ds.read_raw()?;
+            Some(
+                raw.chunks_exact(2)
+                    .map(|c| DVec2::new(c[0], c[1]))
+                    .collect(),
+            )
+        }
+        Err(_) => None,
+    };
     let bg = file.group("bodies")?;
     let mut bodies = Vec::with_capacity(names.len());
     let mut body_accel = Vec::with_capacity(names.len());
@@ -270,6 +304,7 @@ pub fn read_restart(path: &Path, names: &[String]) -> Result<Restart> {
         last_accel,
         body_accel,
         clock,
+        neighbour_reference,
     })
 }
 
