@@ -146,6 +146,10 @@ struct ValidateArgs {
     /// Runs made so are reused only by a validation with the same overrides.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     sets: Vec<String>,
+    /// Run nothing: report from the completed runs in the folder, and list
+    /// each run not yet completed as a failed check (a long tier part-way).
+    #[arg(long)]
+    reuse_only: bool,
 }
 
 #[derive(Debug, Args)]
@@ -419,6 +423,7 @@ where
                         only: args.only,
                         laws: args.laws,
                         sets: args.sets,
+                        reuse_only: args.reuse_only,
                     },
                     &out,
                     stop,

@@ -299,3 +299,38 @@ fn the_xdmf_index_names_datasets_of_the_stated_shape() {
         "topology, geometry and 8 attributes a grid"
     );
 }
+
+/// The `Density` probe at t = 0 in the still tank: the fill is hydrostatic,
+/// so the largest `ρ/ρ0 − 1` is the Tait equation's at the deepest particle,
+/// `(1 + γ g d / c0²)^(1/γ) − 1` with `d` its depth (0.2 m of water, the
+/// first row dx/2 above the floor), and the smallest the same at the
+/// shallowest, dx/2 under the surface.
+#[test]
+fn the_density_probe_reads_the_hydrostatic_extremes_of_a_still_tank() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tank");
+    run(&[
+        "tank",
+        "--t-end",
+        "0.001",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        r#"probes=[{"Density":{"name":"rho"}}]"#,
+    ])
+    .unwrap();
+    let probes = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let mut lines = probes.lines();
+    assert_eq!(lines.next(), Some("t,rho.max,rho.min"));
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let (g, c0, gamma, dx) = (9.81, 20.0, 7.0, 0.01);
+    let tait = |d: f64| (1.0 + gamma * g * d / (c0 * c0)).powf(1.0 / gamma) - 1.0;
+    approx::assert_relative_eq!(first[1], tait(0.2 - 0.5 * dx), max_relative = 1e-9);
+    approx::assert_relative_eq!(first[2], tait(0.5 * dx), max_relative = 1e-9);
+}

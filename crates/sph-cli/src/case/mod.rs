@@ -222,6 +222,14 @@ pub enum Probe {
         /// Column name.
         name: String,
     },
+    /// The fluid's density extremes: columns `<name>.max` and `<name>.min`,
+    /// the largest and the smallest `ρ/ρ0 − 1` over its particles. The
+    /// largest is the weak compressibility's error, which the paper keeps
+    /// below 1% by its choice of c0 (Section 2).
+    Density {
+        /// Column name prefix.
+        name: String,
+    },
     /// Velocity and pressure along a straight line, written at every output
     /// time to `lines/<name>.csv` (not to `probes.csv`).
     Line(LineProbe),

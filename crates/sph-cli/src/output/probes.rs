@@ -23,6 +23,7 @@ pub fn header(probes: &[Probe]) -> Vec<String> {
             Probe::Pressure { name, .. } => cols.push(name.clone()),
             Probe::Surface(g) => cols.push(g.name.clone()),
             Probe::Volume { name } => cols.push(name.clone()),
+            Probe::Density { name } => cols.extend([format!("{name}.max"), format!("{name}.min")]),
             Probe::Line(_) => {}
         }
     }
@@ -99,6 +100,16 @@ fn sample_with<K: Kernel>(
                 row.push(height.unwrap_or(f64::NAN));
             }
             Probe::Volume { .. } => row.push(volumes.iter().sum()),
+            Probe::Density { .. } => {
+                let rho0 = solver.settings().rho0;
+                let (lo, hi) = fluid
+                    .rho
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+                        (lo.min(*r), hi.max(*r))
+                    });
+                row.extend([hi / rho0 - 1.0, lo / rho0 - 1.0]);
+            }
             Probe::Pressure {
                 point, body: on, ..
             } => {

@@ -56,6 +56,7 @@ fn resting_rms(reference: &[(f64, f64)]) -> f64 {
 }
 
 struct Resolution {
+    scheme: &'static Scheme,
     n: usize,
     u: Vec<(f64, f64)>,
     v: Vec<(f64, f64)>,
@@ -63,36 +64,90 @@ struct Resolution {
     steps: u64,
 }
 
-/// Runs the cavity at the tier's resolutions and compares.
+/// A set-up of the cavity: the bundled case, or it with overrides.
+pub(super) struct Scheme {
+    pub(super) label: &'static str,
+    /// In run-folder names.
+    slug: &'static str,
+    /// `--set` overrides of `cases/cavity.ron`.
+    sets: &'static [&'static str],
+    /// The RMS error each centreline must reach, by resolution: (n, bound, why).
+    targets: &'static [(usize, f64, &'static str)],
+}
+
+/// The paper's scheme: one row of Monaghan–Kajtar wall particles (Eq. 14),
+/// no shifting; the paper reports "good agreement" at 100² and 200².
+pub(super) const PAPER: Scheme = Scheme {
+    label: "paper's",
+    slug: "paper",
+    sets: &[
+        r#"fluid.shifting="None""#,
+        r#"bodies.0.force_law="Unmodified""#,
+        r#"bodies.1.force_law="Unmodified""#,
+        "bodies.0.layers=1",
+        "bodies.1.layers=1",
+    ],
+    targets: &[(
+        100,
+        0.1,
+        "10% of the lid speed: the paper's 'good agreement' at 100²",
+    )],
+};
+
+/// The project's recommended scheme: `cases/cavity.ron` as bundled.
+pub(super) const RECOMMENDED: Scheme = Scheme {
+    label: "recommended",
+    slug: "recommended",
+    sets: &[],
+    targets: &[
+        (100, 0.05, "issue 44's target at 100²: 5% of the lid speed"),
+        (200, 0.03, "issue 44's target at 200²: 3% of the lid speed"),
+    ],
+};
+
+/// Runs the cavity at the tier's resolutions, with each scheme, and compares.
 pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let ghia_u = ghia(GHIA_U, "y_table", "u_Re1000")?;
     let ghia_v = ghia(GHIA_V, "x_table", "v_Re1000")?;
     let ns: &[usize] = match tier {
         Tier::Quick => &[25, 50],
-        Tier::Full => &[50, 100],
+        Tier::Full => &[100, 200],
     };
     let mut res = Vec::new();
-    let mut shifting = String::new();
-    for &n in ns {
-        let case = runner.case("cavity", 1.0 / n as f64, &[])?;
-        shifting = describe_shifting(&case.fluid.shifting);
-        let (dir, summary) = runner.run(&format!("cavity-{n}"), &case)?;
-        let lines = dir.join("lines");
-        res.push(Resolution {
-            n,
-            u: last_profile(&lines.join("u_vertical.csv"), "u").context("cavity u profile")?,
-            v: last_profile(&lines.join("v_horizontal.csv"), "v").context("cavity v profile")?,
-            wall: summary.wall_seconds,
-            steps: summary.steps,
-        });
-    }
-    let mut rows = Vec::new();
+    let mut described = Vec::new();
     let mut checks = Vec::new();
-    let mut previous: Option<(f64, f64)> = None;
+    // Every scheme at the coarser resolution before the finer one, so that
+    // a tier stopped part-way has compared the schemes at one of them.
+    for &n in ns {
+        for scheme in [&RECOMMENDED, &PAPER] {
+            let case = runner.case("cavity", 1.0 / n as f64, scheme.sets)?;
+            if n == ns[0] {
+                described.push(format!("{}: {}", scheme.label, describe_scheme(&case)));
+            }
+            let label = format!("cavity-{}-{n}", scheme.slug);
+            let Some((dir, summary)) = runner.run_or_record(&label, &case, &mut checks)? else {
+                continue;
+            };
+            let lines = dir.join("lines");
+            res.push(Resolution {
+                scheme,
+                n,
+                u: last_profile(&lines.join("u_vertical.csv"), "u").context("cavity u profile")?,
+                v: last_profile(&lines.join("v_horizontal.csv"), "v")
+                    .context("cavity v profile")?,
+                wall: summary.wall_seconds,
+                steps: summary.steps,
+            });
+        }
+    }
+    res.sort_by_key(|r| (!std::ptr::eq(r.scheme, &RECOMMENDED), r.n));
+    let mut rows = Vec::new();
+    let mut previous: Option<(&str, f64, f64)> = None;
     for r in &res {
         let (umax, urms) = errors(&r.u, &ghia_u);
         let (vmax, vrms) = errors(&r.v, &ghia_v);
         rows.push(vec![
+            r.scheme.label.to_string(),
             format!("{}²", r.n),
             fmt(umax),
             fmt(urms),
@@ -101,51 +156,51 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             r.steps.to_string(),
             format!("{:.0}", r.wall),
         ]);
-        if r.n == 50 {
-            // The sanity floor: closer to Ghia than no flow at all. At 50² the
-            // Re = 1000 boundary layers (δ ≈ L/√Re ≈ 1.5 dx) are not resolved:
-            // the paper reports agreement at 100² and 200² only.
+        let name = format!("cavity {}², {} scheme", r.n, r.scheme.label);
+        if r.n == ns[0] {
+            // The sanity floor: closer to Ghia than no flow at all.
             checks.push(Check::at_most(
-                "cavity 50²: RMS error of u on x = 0.5, below a resting fluid's",
+                format!("{name}: RMS error of u on x = 0.5, below a resting fluid's"),
                 urms,
                 resting_rms(&ghia_u),
                 "a fluid at rest scores the RMS of Ghia's profile; the flow must beat that",
             ));
             checks.push(Check::at_most(
-                "cavity 50²: RMS error of v on y = 0.5, below a resting fluid's",
+                format!("{name}: RMS error of v on y = 0.5, below a resting fluid's"),
                 vrms,
                 resting_rms(&ghia_v),
                 "as for u",
             ));
         }
-        if r.n >= 100 {
+        for &(n, bound, why) in r.scheme.targets.iter().filter(|t| t.0 == r.n) {
             for (what, err) in [("u on x = 0.5", urms), ("v on y = 0.5", vrms)] {
                 checks.push(Check::at_most(
-                    format!("cavity {}²: RMS error of {what}", r.n),
+                    format!(
+                        "cavity {n}², {} scheme: RMS error of {what}",
+                        r.scheme.label
+                    ),
                     err,
-                    0.1,
-                    "10% of the lid speed: the paper's 'good agreement' at 100², where the boundary layers get 3 spacings",
+                    bound,
+                    why,
                 ));
             }
         }
-        if let Some((pu, pv)) = previous {
+        if let Some((_, pu, pv)) = previous.filter(|p| p.0 == r.scheme.label) {
             checks.push(Check::at_most(
-                format!(
-                    "cavity {}²: RMS error of u + v below the coarser run's",
-                    r.n
-                ),
+                format!("{name}: RMS error of u + v below the coarser run's"),
                 urms + vrms,
                 pu + pv,
                 "convergence: refining must bring the profiles closer to Ghia",
             ));
         }
-        previous = Some((urms, vrms));
+        previous = Some((r.scheme.label, urms, vrms));
     }
     let mut u_series = vec![Series::points("Ghia et al. 1982", ghia_u.clone())];
     let mut v_series = vec![Series::points("Ghia et al. 1982", ghia_v.clone())];
     for r in &res {
-        u_series.push(Series::line(format!("wavesph {}²", r.n), r.u.clone()));
-        v_series.push(Series::line(format!("wavesph {}²", r.n), r.v.clone()));
+        let name = format!("{} {}²", r.scheme.label, r.n);
+        u_series.push(Series::line(name.clone(), r.u.clone()));
+        v_series.push(Series::line(name, r.v.clone()));
     }
     // u against y, drawn as (u, y) the way Ghia plots it.
     let flip = |s: Series| Series {
@@ -173,12 +228,14 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let mut md = format!(
         "### Lid-driven cavity, Re = 1000 (paper Section 4.1)\n\n\
          `cases/cavity.ron` at t = 60 (L = 1, U = 1, ν = 0.001, c0 = 10, h = 1.33 dx, RK4, \
-         walls 3 particle rows deep, {shifting}), \
-         the last centreline profiles (`lines/*.csv`, Shepard-interpolated) against Ghia et al. (1982) \
+         Shepard filter every 20 steps) with two schemes. {}. \
+         The last centreline profiles (`lines/*.csv`, Shepard-interpolated) against Ghia et al. (1982) \
          at their interior points. Errors in units of the lid speed.\n\n",
+        described.join("; "),
     );
     md += &table(
         &[
+            "scheme",
             "particles",
             "max err u",
             "RMS err u",
@@ -197,19 +254,34 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     })
 }
 
-/// The case's shifting, in words for the report.
-fn describe_shifting(s: &Shifting) -> String {
-    match s {
+/// The case's walls and shifting, in words for the report.
+fn describe_scheme(case: &crate::case::Case) -> String {
+    let walls = case
+        .bodies
+        .first()
+        .map(|b| {
+            let law = match b.force_law {
+                sph_waves::bodies::force_law::ForceLaw::Pressure => {
+                    "dummy wall particles carrying the fluid's pressure (Adami et al. 2012)"
+                }
+                _ => "Monaghan–Kajtar wall particles (Eq. 14)",
+            };
+            let rows = if b.layers == 1 { "row" } else { "rows" };
+            format!("{} {rows} of {law}", b.layers)
+        })
+        .unwrap_or_default();
+    let shifting = match case.fluid.shifting {
         Shifting::None => "no particle shifting".into(),
         Shifting::Lind {
             a,
             max_shift_over_dx: None,
-        } => format!("Lind shifting with A = {a}"),
+        } => format!("Lind et al. (2012) shifting with A = {a}"),
         Shifting::Lind {
             a,
             max_shift_over_dx: Some(cap),
-        } => format!("Lind shifting with A = {a}, at most {cap} dx a step"),
-    }
+        } => format!("Lind et al. (2012) shifting with A = {a}, at most {cap} dx a step"),
+    };
+    format!("{walls}, {shifting}")
 }
 
 #[cfg(test)]

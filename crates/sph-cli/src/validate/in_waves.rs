@@ -195,7 +195,7 @@ pub(crate) fn cut_flume(mut case: Case, x: f64, length: f64) -> Result<Case> {
                 l.from = shift(l.from);
                 l.to = shift(l.to);
             }
-            Probe::Body { .. } | Probe::Volume { .. } => {}
+            Probe::Body { .. } | Probe::Volume { .. } | Probe::Density { .. } => {}
         }
     }
     for s in &mut case.sponges {

@@ -16,6 +16,7 @@ pub mod report;
 pub mod time_step;
 pub mod waves;
 pub mod wedge;
+pub mod wedge_convergence;
 
 use crate::case::{self, Case};
 use crate::output::summary::Summary;
@@ -45,6 +46,9 @@ pub enum Suite {
     /// The wedge entry at several time steps: the lag of Eq. 17's `a_i`
     /// and the per-step Shepard filter.
     TimeStep,
+    /// The wedge entry on a grid of sound speeds and spacings: convergence
+    /// and the slam's compression.
+    WedgeConvergence,
     /// The floating bodies' still-water draught and natural periods,
     /// Sections 4.3–4.4.
     Floating,
@@ -77,6 +81,8 @@ pub struct Runner {
     pub sets: Vec<String>,
     /// No progress bars (several runs at once would interleave them).
     pub quiet: bool,
+    /// `--reuse-only`: run nothing; a run not completed is an error.
+    pub reuse_only: bool,
 }
 
 /// What of the suites to run: `--only`, `--law` and `--set`.
@@ -88,6 +94,8 @@ pub struct Selection {
     pub laws: Vec<String>,
     /// Overrides applied to every case after the suite's own.
     pub sets: Vec<String>,
+    /// Run nothing; report from the completed runs only.
+    pub reuse_only: bool,
 }
 
 impl Runner {
@@ -100,6 +108,7 @@ impl Runner {
             laws: Vec::new(),
             sets: Vec::new(),
             quiet: false,
+            reuse_only: false,
         }
     }
 
@@ -160,6 +169,11 @@ impl Runner {
             println!("{label}: reusing the completed run in {}", dir.display());
             return Ok((dir, summary));
         }
+        anyhow::ensure!(
+            !self.reuse_only,
+            "{label}: not run yet (--reuse-only; {} holds no completed run of this case)",
+            dir.display()
+        );
         let resume = resumable(&dir, case);
         if resume {
             println!(
@@ -267,6 +281,7 @@ pub fn validate(
         only: only.clone(),
         laws: selection.laws.clone(),
         sets: selection.sets.clone(),
+        reuse_only: selection.reuse_only,
         ..Runner::new(out.to_path_buf(), stop)
     };
     let mut sections = Vec::new();
@@ -275,6 +290,7 @@ pub fn validate(
             Suite::Cavity => cavity::suite(&runner, tier)?,
             Suite::Wedge => wedge::suite(&runner, tier)?,
             Suite::TimeStep => time_step::suite(&runner, tier)?,
+            Suite::WedgeConvergence => wedge_convergence::suite(&runner, tier)?,
             Suite::Floating => floating::suite(&runner, tier)?,
             Suite::Waves => waves::suite(&runner, tier)?,
             Suite::InWaves => in_waves::suite(&runner, tier)?,
@@ -297,6 +313,7 @@ pub fn validate(
         .map(|o| format!(" --only {o}"))
         .chain(selection.laws.iter().map(|l| format!(" --law {l}")))
         .chain(selection.sets.iter().map(|s| format!(" --set {s}")))
+        .chain(selection.reuse_only.then(|| " --reuse-only".to_string()))
         .collect();
     let mut md = format!(
         "Command: `sph-cli validate --tier {tier_name}{suite_flags}{only_flags}` ({tier_name} tier), wavesph {}, {machine}, release build.\n\n",
@@ -337,6 +354,36 @@ fn machine() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn reuse_only_runs_nothing_and_fails_each_missing_run() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("v");
+        let err = validate(
+            Tier::Quick,
+            &[Suite::Cavity],
+            &Selection {
+                reuse_only: true,
+                ..Selection::default()
+            },
+            &out,
+            Arc::new(AtomicBool::new(false)),
+        )
+        .unwrap_err();
+        // Both schemes at both resolutions are named as not run, and the
+        // report says so; no run folder was made.
+        let msg = format!("{err:#}");
+        for label in ["cavity-recommended-25", "cavity-paper-50"] {
+            assert!(msg.contains(&format!("{label}: completes")), "{msg}");
+        }
+        let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(report.contains("not run yet (--reuse-only"), "{report}");
+        let folders = std::fs::read_dir(&out)
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().path().is_dir())
+            .count();
+        assert_eq!(folders, 0);
+    }
 
     #[test]
     fn only_a_bundled_case_can_be_selected() {

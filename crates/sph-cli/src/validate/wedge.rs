@@ -32,8 +32,8 @@ pub(super) struct Record {
     pub(super) t: Vec<f64>,
     pub(super) depth: Vec<f64>,
     pub(super) velocity: Vec<f64>,
-    accel: Vec<f64>,
-    p1: Vec<f64>,
+    pub(super) accel: Vec<f64>,
+    pub(super) p1: Vec<f64>,
 }
 
 pub(super) fn record(label: &'static str, dir: &std::path::Path) -> Result<Record> {
@@ -60,7 +60,7 @@ pub(super) fn at(t: &[f64], y: &[f64], x: f64) -> f64 {
 }
 
 /// A theory quantity at `t`, interpolated; NaN past the chine-wetting time.
-fn along(path: &[EntryState], f: impl Fn(&EntryState) -> f64, t: f64) -> f64 {
+pub(super) fn along(path: &[EntryState], f: impl Fn(&EntryState) -> f64, t: f64) -> f64 {
     let ts: Vec<f64> = path.iter().map(|s| s.t).collect();
     if t > ts.last().copied().unwrap_or(0.0) + 1e-12 {
         return f64::NAN;
