@@ -135,14 +135,18 @@ mod tests {
     }
 
     /// The AVX transpose gives the portable gather's lanes exactly, for full
-    /// and partial chunks (skipped on a CPU without AVX).
+    /// and partial chunks (ignored where the building CPU lacks AVX: build.rs).
     #[cfg(target_arch = "x86_64")]
     #[test]
+    #[cfg_attr(
+        not(host_avx),
+        ignore = "this CPU has no AVX: the AVX transpose cannot run here"
+    )]
     fn avx_gather_equals_the_portable_one() {
-        if !std::arch::is_x86_feature_detected!("avx") {
-            eprintln!("no AVX on this CPU; nothing to compare");
-            return;
-        }
+        assert!(
+            std::arch::is_x86_feature_detected!("avx"),
+            "built on a CPU with AVX, run on one without"
+        );
         let packed: Vec<PairInput32> = (0..20).map(|k| input(1.0 + k as f32)).collect();
         for chunk in [&[3u32, 17, 0, 5, 9, 11, 2, 19][..], &[7, 2, 9], &[], &[4]] {
             let portable = Lanes32::gather(&packed, chunk, 13);

@@ -346,14 +346,18 @@ pub(crate) mod tests {
     }
 
     /// The AVX-512 transpose gives the portable gather's lanes exactly, for
-    /// full and partial chunks (skipped on a CPU without AVX-512F).
+    /// full and partial chunks (ignored where the building CPU lacks AVX-512F: build.rs).
     #[cfg(target_arch = "x86_64")]
     #[test]
+    #[cfg_attr(
+        not(host_avx512f),
+        ignore = "this CPU has no AVX-512F: the AVX-512 transpose cannot run here"
+    )]
     fn avx512_gather_equals_the_portable_one() {
-        if !std::arch::is_x86_feature_detected!("avx512f") {
-            eprintln!("no AVX-512F on this CPU; nothing to compare");
-            return;
-        }
+        assert!(
+            std::arch::is_x86_feature_detected!("avx512f"),
+            "built on a CPU with AVX-512F, run on one without"
+        );
         let packed: Vec<PairInput> = (0..20).map(|k| input(1.0 + k as f64)).collect();
         for chunk in [&[3u32, 17, 0, 5, 9, 11, 2, 19][..], &[7, 2, 9], &[], &[4]] {
             let portable = NeighbourLanes::gather(&packed, chunk, 13);

@@ -204,8 +204,12 @@ mod tests {
 
     /// Both kernels, both viscosities, with and without the artificial
     /// pressure: the AVX2 block gives the scalar lanes' rates bit for bit
-    /// (skipped on a CPU without AVX2).
+    /// (ignored where the building CPU lacks AVX2: build.rs).
     #[test]
+    #[cfg_attr(
+        not(host_avx2),
+        ignore = "this CPU has no AVX2: the AVX2 block cannot run here"
+    )]
     fn avx2_block_gives_the_scalar_lanes_bits() {
         block_gives_the_scalar_lanes_bits::<Avx2>();
     }

@@ -202,12 +202,13 @@ pub(crate) mod tests {
 
     /// Both kernels, both viscosities, with and without the artificial
     /// pressure: block `B` gives the scalar lanes' rates bit for bit
-    /// (skipped on a CPU without its feature).
+    /// (ignored, with the reason, where the building CPU lacks its feature: build.rs).
     pub(crate) fn block_gives_the_scalar_lanes_bits<B: BlockUnderTest>() {
-        if !B::available() {
-            eprintln!("no {} on this CPU; nothing to compare", B::FEATURE);
-            return;
-        }
+        assert!(
+            B::available(),
+            "built on a CPU with {}, run on one without",
+            B::FEATURE
+        );
         let settings = FluidSettings::default();
         let (packed, cache) = scene(&settings);
         let h = settings.h();
@@ -309,6 +310,10 @@ pub(crate) mod tests {
     /// The AVX-512 block against the scalar lanes (skipped on a CPU
     /// without AVX-512F).
     #[test]
+    #[cfg_attr(
+        not(host_avx512f),
+        ignore = "this CPU has no AVX-512F: the AVX-512 block cannot run here"
+    )]
     fn avx512_block_gives_the_scalar_lanes_bits() {
         block_gives_the_scalar_lanes_bits::<Avx512>();
     }

@@ -579,11 +579,15 @@ mod tests {
     /// The portable loop gives the AVX2 loop's bits (skipped on a CPU
     /// without AVX2), for every variant.
     #[test]
+    #[cfg_attr(
+        not(host_avx2),
+        ignore = "this CPU has no AVX2: the AVX2 loop cannot run here"
+    )]
     fn portable_loop_gives_the_avx2_bits() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("no AVX2 on this CPU; nothing to compare");
-            return;
-        }
+        assert!(
+            std::arch::is_x86_feature_detected!("avx2"),
+            "built on a CPU with AVX2, run on one without"
+        );
         for settings in variants() {
             let once = FluidSettings {
                 pair_loop: PairLoop::EachPairOnce,

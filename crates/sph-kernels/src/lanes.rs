@@ -260,15 +260,19 @@ mod tests {
     use super::*;
 
     /// Each lane of every operation has the scalar operation's bits, for
-    /// ordinary values, signed zeros, infinities and NaN (skipped on a CPU
-    /// without AVX-512F).
+    /// ordinary values, signed zeros, infinities and NaN (ignored
+    /// where the building CPU lacks AVX-512F: build.rs).
     #[cfg(target_arch = "x86_64")]
     #[test]
+    #[cfg_attr(
+        not(host_avx512f),
+        ignore = "this CPU has no AVX-512F: the AVX-512 lanes cannot run here"
+    )]
     fn lanes_give_the_scalar_bits() {
-        if !std::arch::is_x86_feature_detected!("avx512f") {
-            eprintln!("no AVX-512F on this CPU; nothing to compare");
-            return;
-        }
+        assert!(
+            std::arch::is_x86_feature_detected!("avx512f"),
+            "built on a CPU with AVX-512F, run on one without"
+        );
         let a = [
             1.5,
             -0.0,

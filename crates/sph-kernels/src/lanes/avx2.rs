@@ -178,13 +178,17 @@ mod tests {
 
     /// Each lane of every operation has the scalar operation's bits, for
     /// ordinary values, signed zeros, infinities and NaN, and the
-    /// transpose moves the fields unchanged (skipped on a CPU without AVX2).
+    /// transpose moves the fields unchanged (ignored where the building CPU lacks AVX2: build.rs).
     #[test]
+    #[cfg_attr(
+        not(host_avx2),
+        ignore = "this CPU has no AVX2: the AVX2 lanes cannot run here"
+    )]
     fn lanes_give_the_scalar_bits() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("no AVX2 on this CPU; nothing to compare");
-            return;
-        }
+        assert!(
+            std::arch::is_x86_feature_detected!("avx2"),
+            "built on a CPU with AVX2, run on one without"
+        );
         let cases = [
             ([1.5, -0.0, 0.0, 3.0e-200], [0.1, 0.0, -0.0, 1.0e150]),
             (
