@@ -83,7 +83,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
                 let law1 = format!("bodies.1.force_law={}", v.law);
                 let cfl_set = format!("fluid.time_step.cfl={cfl}");
                 let end = format!("time.end={}", t_z + 0.002);
+                // The sound speed its published figures ran at (the case's
+                // before 2026-12-24): the step's share is what is studied.
                 let mut sets = vec![
+                    "fluid.c0=40",
                     "time.probe_interval=0.0002",
                     "time.output_interval=0.01",
                     &end,
@@ -209,7 +212,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         .unwrap_or_default();
     let mut md = format!(
         "### Wedge entry against the time step, dx = {dx} m\n\n\
-         `cases/wedge.ron` to t = {:.1} ms at CFL {} ({} steps for the first force law), each force law on the \
+         `cases/wedge.ron` at c0 = 40 m/s to t = {:.1} ms at CFL {} ({} steps for the first force law), each force law on the \
          wedge and the basin alike. V (m/s, down) at {:.1} ms, half Wagner's chine-wetting time, and the \
          penetration (m) at {:.1} ms; spread = (largest − smallest)/value at CFL {}. RK4 converges fast in \
          the step; what does not is what is done once an evaluation or a step whatever its length: the \
