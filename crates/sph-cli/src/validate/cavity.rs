@@ -140,7 +140,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             });
         }
     }
-    res.sort_by_key(|r| (!std::ptr::eq(r.scheme, &RECOMMENDED), r.n));
+    in_report_order(&mut res);
     let mut rows = Vec::new();
     let mut previous: Option<(&str, f64, f64)> = None;
     for r in &res {
@@ -254,6 +254,12 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     })
 }
 
+/// Each scheme's resolutions together, coarse to fine, the recommended
+/// scheme's first: the order the convergence checks compare in.
+fn in_report_order(res: &mut [Resolution]) {
+    res.sort_by_key(|r| (r.scheme.slug != RECOMMENDED.slug, r.n));
+}
+
 /// The case's walls and shifting, in words for the report.
 fn describe_scheme(case: &crate::case::Case) -> String {
     let walls = case
@@ -287,6 +293,36 @@ fn describe_scheme(case: &crate::case::Case) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_schemes_resolutions_are_reported_together() {
+        let run = |scheme, n| Resolution {
+            scheme,
+            n,
+            u: Vec::new(),
+            v: Vec::new(),
+            wall: 0.0,
+            steps: 0,
+        };
+        // The order they run in: each resolution with both schemes.
+        let mut res = vec![
+            run(&RECOMMENDED, 25),
+            run(&PAPER, 25),
+            run(&RECOMMENDED, 50),
+            run(&PAPER, 50),
+        ];
+        in_report_order(&mut res);
+        let order: Vec<(&str, usize)> = res.iter().map(|r| (r.scheme.slug, r.n)).collect();
+        assert_eq!(
+            order,
+            [
+                ("recommended", 25),
+                ("recommended", 50),
+                ("paper", 25),
+                ("paper", 50)
+            ]
+        );
+    }
 
     #[test]
     fn ghia_tables_load_without_the_walls() {
