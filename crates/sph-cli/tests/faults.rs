@@ -267,6 +267,14 @@ fn one_process_a_run_folder() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
+/// `sph-cli ARGS` as a child process. The runs of this file are all made so:
+/// a snapshot written in this process while another test here forks a
+/// child would leave the child holding HDF5's lock on it (the library's
+/// descriptors are inherited), and the next open here would fail.
+fn cli(args: &[&str]) -> std::process::Output {
+    Command::new(EXE).args(args).output().unwrap()
+}
+
 /// `--resume` refuses an override that changes the physics, naming the
 /// field, and a case name that is not the run's; it allows a later
 /// `--t-end`, which it writes into case.ron and resume.log.
@@ -275,7 +283,16 @@ fn a_resume_refuses_to_change_the_physics() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
     let o = out.to_str().unwrap();
-    sph_cli::run(["sph-cli", "demo", "--t-end", "0.04", "--quiet", "--out", o]).unwrap();
+    let made = cli(&["demo", "--t-end", "0.04", "--quiet", "--out", o]);
+    assert!(made.status.success(), "{made:?}");
+    let refused = |argv: &[&str], expected: &str| {
+        let r = cli(argv);
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            !r.status.success() && stderr.contains(expected),
+            "{argv:?}: {stderr}"
+        );
+    };
     for (extra, expected) in [
         (vec!["--dx", "0.02"], "fluid.dx (0.01 → 0.02)"),
         (vec!["--set", "fluid.c0=25"], "fluid.c0 (20.0 → 25.0)"),
@@ -284,23 +301,19 @@ fn a_resume_refuses_to_change_the_physics() {
             "not later than the run's present time",
         ),
     ] {
-        let mut argv = vec!["sph-cli", "run", "--resume", o];
+        let mut argv = vec!["run", "--resume", o];
         argv.extend(extra);
-        let err = sph_cli::run(argv).unwrap_err();
-        assert!(format!("{err:#}").contains(expected), "{err:#}");
+        refused(&argv, expected);
     }
-    let err = sph_cli::run(["sph-cli", "run", "dambreak", "--resume", o]).unwrap_err();
-    assert!(
-        format!("{err:#}").contains("continues its own case `demo`"),
-        "{err:#}"
+    refused(
+        &["run", "dambreak", "--resume", o],
+        "continues its own case `demo`",
     );
     // Nothing refused changed the run.
     let case = std::fs::read_to_string(out.join("case.ron")).unwrap();
     assert!(case.contains("end: 0.04"), "{case}");
-    sph_cli::run([
-        "sph-cli", "run", "--resume", o, "--t-end", "0.06", "--quiet",
-    ])
-    .unwrap();
+    let resumed = cli(&["run", "--resume", o, "--t-end", "0.06", "--quiet"]);
+    assert!(resumed.status.success(), "{resumed:?}");
     let case = std::fs::read_to_string(out.join("case.ron")).unwrap();
     assert!(case.contains("end: 0.06"), "{case}");
     let log = std::fs::read_to_string(out.join("resume.log")).unwrap();
