@@ -69,7 +69,21 @@ pub(super) fn along(path: &[EntryState], f: impl Fn(&EntryState) -> f64, t: f64)
     at(&ts, &ys, t)
 }
 
-fn series_of(path: &[EntryState], f: impl Fn(&EntryState) -> f64) -> Vec<(f64, f64)> {
+/// Wagner's state when the spray root passes P1 (when c = 0.05 m) on the
+/// Wagner path `wg`, and his peak pressure there, Pa.
+pub(super) fn wagner_at_p1(wg: &[EntryState]) -> (EntryState, f64) {
+    let z_p1 = theory(Wetting::Wagner).depth_at_half_width(P1_OFFSET);
+    let at_p1 = wg
+        .iter()
+        .find(|s| s.depth >= z_p1)
+        .copied()
+        .unwrap_or(wg[0]);
+    let p = wagner_peak_pressure(1000.0, at_p1.velocity, 10f64.to_radians());
+    (at_p1, p)
+}
+
+/// Every 20th state of a theory's path as (t in ms, `f`), for a plot.
+pub(super) fn series_of(path: &[EntryState], f: impl Fn(&EntryState) -> f64) -> Vec<(f64, f64)> {
     path.iter().step_by(20).map(|s| (s.t * 1e3, f(s))).collect()
 }
 
@@ -99,14 +113,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     let wg = theory(Wetting::Wagner).solve(V0, 1e-6, 1.0);
     let t_vk = vk.last().map_or(0.0, |s| s.t);
     let t_wg = wg.last().map_or(0.0, |s| s.t);
-    // Wagner: the spray root passes P1 when c = 0.05 m.
-    let z_p1 = theory(Wetting::Wagner).depth_at_half_width(P1_OFFSET);
-    let at_p1 = wg
-        .iter()
-        .find(|s| s.depth >= z_p1)
-        .copied()
-        .unwrap_or(wg[0]);
-    let p_wagner = wagner_peak_pressure(1000.0, at_p1.velocity, 10f64.to_radians());
+    let (at_p1, p_wagner) = wagner_at_p1(&wg);
 
     // The comparison table: at the Wagner chine-wetting time and at the
     // von Kármán one, V and depth; P1's peak.

@@ -10,7 +10,7 @@
 
 use super::plot::{Axes, Series, line_plot};
 use super::report::{Check, checks_table, fmt, table};
-use super::wedge::{Record, V0, along, at, record, theory};
+use super::wedge::{Record, V0, along, at, record, series_of, theory, wagner_at_p1};
 use super::{Runner, Section, Tier, column, read_csv};
 use anyhow::Result;
 use sph_waves::bodies::fluid::Tait;
@@ -207,17 +207,7 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     // The theories' row: V at the times, their peak deceleration, the
     // penetration at Wagner's chine wetting, Wagner's P1 peak.
     let decel_of = |path: &[EntryState]| path.iter().map(|s| -s.acceleration).fold(0.0, f64::max);
-    let z_p1 = theory(Wetting::Wagner).depth_at_half_width(0.05);
-    let at_p1 = wg
-        .iter()
-        .find(|s| s.depth >= z_p1)
-        .copied()
-        .unwrap_or(wg[0]);
-    let p_wagner = sph_waves::bodies::wedge_entry::wagner_peak_pressure(
-        1000.0,
-        at_p1.velocity,
-        10f64.to_radians(),
-    );
+    let (at_p1, p_wagner) = wagner_at_p1(&wg);
     let mut header: Vec<String> = vec!["law".into(), "dx (m)".into(), "c0 (m/s)".into()];
     header.extend(TIMES.iter().map(|t| format!("V {:.0} ms", t * 1e3)));
     header.extend(
@@ -340,20 +330,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
     // V(t): every c0 at the finest dx, and every dx at the bundled c0.
     let theory_series = || {
         vec![
-            Series::line(
-                "von Kármán",
-                vk.iter()
-                    .step_by(20)
-                    .map(|s| (s.t * 1e3, s.velocity))
-                    .collect(),
-            ),
-            Series::line(
-                "Wagner",
-                wg.iter()
-                    .step_by(20)
-                    .map(|s| (s.t * 1e3, s.velocity))
-                    .collect(),
-            ),
+            Series::line("von Kármán", series_of(&vk, |s| s.velocity)),
+            Series::line("Wagner", series_of(&wg, |s| s.velocity)),
         ]
     };
     let mut by_c0 = theory_series();
@@ -366,24 +344,25 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             by_dx.push(Series::line(format!("dx = {}", p.dx), p.series.clone()));
         }
     }
-    line_plot(
-        &runner.out.join("wedge_convergence_c0.svg"),
-        &Axes {
-            title: &format!("Wedge entry, modified law, dx = {finest} m: V at each c0"),
+    for (file, title, series) in [
+        (
+            "wedge_convergence_c0.svg",
+            format!("Wedge entry, modified law, dx = {finest} m: V at each c0"),
+            &by_c0,
+        ),
+        (
+            "wedge_convergence_dx.svg",
+            format!("Wedge entry, modified law, c0 = {C0_DEFAULT:.0} m/s: V at each dx"),
+            &by_dx,
+        ),
+    ] {
+        let axes = Axes {
+            title: &title,
             x: "t (ms)",
             y: "V (m/s, down)",
-        },
-        &by_c0,
-    )?;
-    line_plot(
-        &runner.out.join("wedge_convergence_dx.svg"),
-        &Axes {
-            title: &format!("Wedge entry, modified law, c0 = {C0_DEFAULT:.0} m/s: V at each dx"),
-            x: "t (ms)",
-            y: "V (m/s, down)",
-        },
-        &by_dx,
-    )?;
+        };
+        line_plot(&runner.out.join(file), &axes, series)?;
+    }
 
     let mut md = format!(
         "### Wedge entry converged in c0 and dx (paper Section 4.2)\n\n\
