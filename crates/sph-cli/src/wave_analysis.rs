@@ -72,6 +72,9 @@ pub struct WaveReport {
     pub depth: f64,
     /// The paddle's target height, m, where it has one.
     pub target_height: Option<f64>,
+    /// The paddle's stroke gain over Biésel's (`PaddleStroke::Target`'s
+    /// `gain`; 1 where the case has none).
+    pub stroke_gain: f64,
     /// Linear-theory wavelength, m.
     pub theory_wavelength: f64,
     /// The window, s.
@@ -93,6 +96,15 @@ pub struct WaveReport {
 }
 
 impl WaveReport {
+    /// The stroke gain that would bring `gauge`'s height to the target: the
+    /// case's gain times target over measured, as a wave maker is calibrated
+    /// in the empty flume (docs/waves.md, "Calibrating the paddle"). `None`
+    /// without a target or a wave at the gauge.
+    pub fn gain_for_target(&self, gauge: &GaugeWave) -> Option<f64> {
+        let target = self.target_height?;
+        (gauge.height > 0.0).then(|| self.stroke_gain * target / gauge.height)
+    }
+
     /// The largest |change| of the volume level over the run, m.
     pub fn volume_level_drift(&self) -> f64 {
         self.volume_level
@@ -106,6 +118,10 @@ impl WaveReport {
 pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
     let (case, _) = case::load_case_file(&dir.join("case.ron"))?;
     let (period, depth, target_height) = wave_of(&case, opts)?;
+    let stroke_gain = match case.paddle.as_ref().map(|p| p.stroke) {
+        Some(PaddleStroke::Target { gain, .. }) => gain,
+        _ => 1.0,
+    };
     let g = case.fluid.gravity.length();
     let theory = LinearWave::new(period, depth, g)
         .with_context(|| format!("no linear wave for T = {period} s, d = {depth} m"))?;
@@ -170,6 +186,7 @@ pub fn analyse(dir: &Path, opts: WaveOptions) -> Result<WaveReport> {
         period,
         depth,
         target_height,
+        stroke_gain,
         theory_wavelength: theory.length,
         window,
         gauges,
@@ -224,6 +241,7 @@ fn wave_of(case: &Case, opts: WaveOptions) -> Result<(f64, f64, Option<f64>)> {
             height,
             period,
             depth,
+            ..
         }) => (Some(period), Some(depth), Some(height)),
         Some(PaddleStroke::Explicit { period, .. }) => (Some(period), None, None),
         None => (None, None, None),
@@ -271,14 +289,21 @@ pub fn format_report(r: &WaveReport) -> String {
         "T = {} s, d = {} m, linear theory L = {:.4} m; window t = {:.3}–{:.3} s\n\n",
         r.period, r.depth, r.theory_wavelength, r.window.0, r.window.1
     );
-    s += "gauge          x (m)     H (m)   H/target   mean change (mm)\n";
+    if r.stroke_gain != 1.0 {
+        s += &format!("paddle stroke gain over Biésel's: {}\n\n", r.stroke_gain);
+    }
+    s += "gauge          x (m)     H (m)   H/target   mean change (mm)   gain for the target\n";
     for g in &r.gauges {
         let rel = r
             .target_height
             .map(|h| format!("{:>8.1}%", 100.0 * g.height / h))
             .unwrap_or_else(|| "       –".into());
+        let gain = r
+            .gain_for_target(g)
+            .map(|k| format!("{k:>9.4}"))
+            .unwrap_or_else(|| "        –".into());
         s += &format!(
-            "{:<12} {:>7.3} {:>9.4} {rel} {:>12.2}\n",
+            "{:<12} {:>7.3} {:>9.4} {rel} {:>12.2}          {gain}\n",
             g.name,
             g.x,
             g.height,

@@ -45,6 +45,10 @@ fn nonsense_cases_are_refused_with_the_field() {
             ],
             "crosses the wall `flume`",
         ),
+        (
+            vec!["breakwater-a", "--set", "paddle.stroke.Target.gain=0"],
+            "field `paddle.stroke`: needs positive height, period and depth and a positive gain",
+        ),
     ] {
         let mut argv = args.clone();
         argv.extend(["--out", o, "--quiet"]);

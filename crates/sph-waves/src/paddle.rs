@@ -12,7 +12,7 @@ use std::f64::consts::PI;
 #[serde(deny_unknown_fields)]
 pub enum PaddleStroke {
     /// A target wave: height H (m) and period T (s) in the flume's depth d
-    /// (m); the stroke comes from the Biésel transfer function.
+    /// (m); the stroke is `gain` times the Biésel transfer function's.
     Target {
         /// Wave height, m.
         height: f64,
@@ -20,6 +20,13 @@ pub enum PaddleStroke {
         period: f64,
         /// Still-water depth, m.
         depth: f64,
+        /// The empty flume's calibration: the stroke's factor over Biésel's,
+        /// target height over the height the uncalibrated paddle delivers
+        /// where it is wanted, as a laboratory calibrates its wave maker
+        /// (docs/waves.md, "Calibrating the paddle"). 1 when left out. It
+        /// belongs to one period, depth and spacing.
+        #[serde(default = "unit_gain")]
+        gain: f64,
     },
     /// An explicit full stroke S (m) at period T (s).
     Explicit {
@@ -28,6 +35,10 @@ pub enum PaddleStroke {
         /// Period, s.
         period: f64,
     },
+}
+
+fn unit_gain() -> f64 {
+    1.0
 }
 
 /// A piston paddle moving as `X(t) = r(t) (S/2) sin(ωt)`, where the ramp
@@ -52,9 +63,16 @@ impl PistonPaddle {
                 height,
                 period,
                 depth,
+                gain,
             } => {
                 let wave = LinearWave::new(period, depth, g)?;
-                (height / piston_height_over_stroke(wave.k * depth), period)
+                if !(gain > 0.0 && gain.is_finite()) {
+                    return None;
+                }
+                (
+                    gain * height / piston_height_over_stroke(wave.k * depth),
+                    period,
+                )
             }
             PaddleStroke::Explicit { stroke, period } => (stroke, period),
         };
@@ -90,6 +108,44 @@ impl Motion for PistonPaddle {
             angle: 0.0,
             vel: DVec2::new(u, 0.0),
             omega: 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn target(gain: f64) -> PaddleStroke {
+        PaddleStroke::Target {
+            height: 0.0462,
+            period: 0.8,
+            depth: 0.3,
+            gain,
+        }
+    }
+
+    /// The calibration multiplies Biésel's stroke, and nothing else moves.
+    #[test]
+    fn the_gain_scales_the_biesel_stroke() {
+        let plain = PistonPaddle::new(target(1.0), 2.0, 9.81).unwrap();
+        let calibrated = PistonPaddle::new(target(1.065), 2.0, 9.81).unwrap();
+        approx::assert_relative_eq!(
+            calibrated.stroke,
+            1.065 * plain.stroke,
+            max_relative = 1e-14
+        );
+        assert_eq!(calibrated.omega, plain.omega);
+        assert_eq!(calibrated.ramp, plain.ramp);
+    }
+
+    #[test]
+    fn a_gain_that_is_not_positive_is_refused() {
+        for g in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(
+                PistonPaddle::new(target(g), 2.0, 9.81).is_none(),
+                "gain {g}"
+            );
         }
     }
 }

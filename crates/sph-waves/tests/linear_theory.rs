@@ -69,6 +69,7 @@ fn dispersion_and_stroke_match_linear_theory_table() {
                 height: h,
                 period: t,
                 depth: d,
+                gain: 1.0,
             },
             2.0,
             G,

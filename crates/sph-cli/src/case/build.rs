@@ -224,7 +224,7 @@ pub fn check(case: &Case) -> Result<(), Problem> {
         if PistonPaddle::new(p.stroke, p.ramp_periods, case.fluid.gravity.length()).is_none() {
             return Err((
                 "paddle.stroke".into(),
-                "needs positive height, period and depth (or stroke and period)".into(),
+                "needs positive height, period and depth and a positive gain (or stroke and period)".into(),
             ));
         }
         if case.bodies.iter().any(|b| b.name == PADDLE) {

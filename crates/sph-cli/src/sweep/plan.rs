@@ -10,6 +10,7 @@ use anyhow::{Context, Result, bail, ensure};
 use serde::{Deserialize, Serialize};
 use sph_waves::bodies::Shape;
 use sph_waves::dispersion::LinearWave;
+use sph_waves::paddle::PaddleStroke;
 use std::f64::consts::TAU;
 use std::path::Path;
 
@@ -179,7 +180,6 @@ pub fn parse_axis(text: &str) -> Result<Axis> {
 
 /// The path of the paddle's period in `case` (the stroke's variant).
 pub fn period_path(case: &Case) -> Result<String> {
-    use sph_waves::paddle::PaddleStroke;
     let paddle = case
         .paddle
         .as_ref()
@@ -323,6 +323,21 @@ pub fn derive_from_period(
     }
     if !is_explicit(explicit, "time.probe_interval") {
         case.time.probe_interval = Some(period / 60.0);
+    }
+    // A stroke gain is the empty flume's calibration at the base case's
+    // period (docs/waves.md, "Calibrating the paddle"): another period
+    // starts from Biésel's stroke. Its empty-flume twin measures the wave
+    // that arrives, which the response is divided by.
+    let gain_path = "paddle.stroke.Target.gain";
+    if wave.omega != base_wave.omega
+        && !is_explicit(explicit, gain_path)
+        && let Some(PaddleStroke::Target { gain, .. }) = case.paddle.as_mut().map(|p| &mut p.stroke)
+        && *gain != 1.0
+    {
+        notes.push(format!(
+            "Biésel's stroke (the case's gain {gain} is its period's)"
+        ));
+        *gain = 1.0;
     }
     Ok(notes)
 }
@@ -611,6 +626,29 @@ mod tests {
         )
         .unwrap();
         assert_eq!((c.sponges[0].width, c.time.end), (1.5, 7.0));
+    }
+
+    /// A calibrated paddle's gain belongs to its period: another period
+    /// goes back to Biésel's stroke unless the user sets the gain.
+    #[test]
+    fn the_stroke_gain_stays_with_its_own_period() {
+        let gain = crate::validate::in_waves::stroke_gain;
+        let base = crate::overrides::apply_set(&barge(), "paddle.stroke.Target.gain=1.04").unwrap();
+        let mut same = base.clone();
+        derive_from_period(&mut same, &base, "barge", &[]).unwrap();
+        assert_eq!(gain(&same), 1.04);
+        let mut other = apply(&base, 1.6);
+        derive_from_period(&mut other, &base, "barge", &[]).unwrap();
+        assert_eq!(gain(&other), 1.0);
+        let mut kept = apply(&base, 1.6);
+        derive_from_period(
+            &mut kept,
+            &base,
+            "barge",
+            &["paddle.stroke.Target.gain".into()],
+        )
+        .unwrap();
+        assert_eq!(gain(&kept), 1.04);
     }
 
     fn apply(base: &Case, period: f64) -> Case {

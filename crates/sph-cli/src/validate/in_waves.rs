@@ -239,6 +239,25 @@ pub(crate) fn without_body(mut case: Case, body: &str) -> Result<Case> {
     Ok(case)
 }
 
+/// The paddle's stroke gain (`PaddleStroke::Target`'s `gain`; 1 for an
+/// explicit stroke or none).
+pub(crate) fn stroke_gain(case: &Case) -> f64 {
+    use sph_waves::paddle::PaddleStroke;
+    match case.paddle.as_ref().map(|p| p.stroke) {
+        Some(PaddleStroke::Target { gain, .. }) => gain,
+        _ => 1.0,
+    }
+}
+
+/// `case` with its paddle at Biésel's stroke: the gain set to 1.
+pub(crate) fn uncalibrated(mut case: Case) -> Case {
+    use sph_waves::paddle::PaddleStroke;
+    if let Some(PaddleStroke::Target { gain, .. }) = case.paddle.as_mut().map(|p| &mut p.stroke) {
+        *gain = 1.0;
+    }
+    case
+}
+
 /// The flume's wave: period, wavelength, wavenumber, target height.
 pub(crate) fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
     use sph_waves::paddle::PaddleStroke;
@@ -247,6 +266,7 @@ pub(crate) fn wave_of(case: &Case) -> Result<(LinearWave, f64)> {
         height,
         period,
         depth,
+        ..
     } = paddle.stroke
     else {
         anyhow::bail!("{}: the paddle's stroke is not a target wave", case.name);
@@ -447,6 +467,16 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
         let empty = without_body(base.clone(), f.body)?;
         crate::case::build::check(&empty)
             .map_err(|(field, msg)| anyhow::anyhow!("{}: field `{field}`: {msg}", empty.name))?;
+        // A calibrated paddle (docs/waves.md, "Calibrating the paddle"): the
+        // flume's own figure is the one at Biésel's stroke, so run that too.
+        let gain = stroke_gain(&base);
+        let at_biesel = if gain == 1.0 {
+            None
+        } else {
+            let plain = uncalibrated(empty.clone());
+            let (dir, _) = runner.run(&format!("{}-empty-uncalibrated-{dx}", f.case), &plain)?;
+            Some(gauge(&analyse(&dir, window)?, "eta_body")?.height)
+        };
         let (dir, _) = runner.run(&format!("{}-empty-{dx}", f.case), &empty)?;
         let r = analyse(&dir, window)?;
         let at_body = gauge(&r, "eta_body")?;
@@ -497,8 +527,8 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             ),
             Tier::Full => (
                 (0.97, 1.03),
-                "issue 40's 3%: the flume's scheme (Wendland C2 at h = 2 dx) delivers the wave \
-                 at height",
+                "issue 40's 3%, with the paddle as the case calibrates it (the stroke gain; \
+                 docs/waves.md)",
             ),
         };
         checks.push(Check::within(
@@ -508,6 +538,16 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             band.1,
         ));
         md += &section_table(f, dx, &base, &wave, target, incident_at_body, &figures);
+        if let Some(h) = at_biesel {
+            md += &format!(
+                "The paddle's stroke is {gain} times Biésel's, the case's calibration. At Biésel's \
+                 stroke the same empty flume delivers {} mm to the body's centre ({} of the \
+                 target), so the calibration needs the gain {}.\n\n",
+                fmt(1e3 * h),
+                fmt(h / target),
+                fmt(target / h),
+            );
+        }
         let file = format!("in_waves_{}.svg", f.case);
         let title = format!(
             "{}: {} in waves",
