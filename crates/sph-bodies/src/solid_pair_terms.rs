@@ -8,7 +8,7 @@
 //! fluid have the bits of the pair-by-pair loop. A pair costs about nine
 //! divisions, which four lanes share; pair by pair they held the
 //! boundary's sums to a quarter of the fluid's pair rate
-//! (docs/performance-log.md, step 24).
+//! (docs/perf-log/2026-12.md, step 24).
 
 use crate::force_law::{BoundaryForce, SolidFluidLanes};
 use glam::DVec2;

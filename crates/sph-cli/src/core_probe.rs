@@ -2,7 +2,7 @@
 //! a shared virtual machine can be told apart from changes in the code.
 //!
 //! On a shared virtual machine the same binary can run a third slower from
-//! one run to the next with no stolen time reported (docs/performance.md,
+//! one run to the next with no stolen time reported (docs/perf-log/2026-12.md,
 //! step 18). Two probes tell the two usual causes apart:
 //! - **latency**: a chain of dependent `f64` multiply–adds. Each link waits
 //!   for the one before, so a link takes a fixed number of cycles and

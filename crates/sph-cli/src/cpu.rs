@@ -3,7 +3,7 @@
 //! Cloud machines name processor generations alike: on this project's
 //! machine "Intel(R) Xeon(R) Processor @ 2.00GHz" was a Skylake-SP and,
 //! by its larger L2 cache, a later generation that ran the same binary
-//! about twice as fast (docs/performance-log.md, step 18). So the family, model
+//! about twice as fast (docs/perf-log/2026-12.md, step 18). So the family, model
 //! and stepping go with the name.
 
 /// The processor as `/proc/cpuinfo` describes its first core: "NAME

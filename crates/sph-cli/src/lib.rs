@@ -446,7 +446,7 @@ fn resident_bytes() -> Option<u64> {
 /// workers, so each parallel loop of a step is a join among the workers:
 /// called from outside a pool, every loop would be injected into it and the
 /// caller woken afterwards, which costs a 10k-particle run 8–15% of its
-/// speed (docs/performance-log.md, step 7).
+/// speed (docs/perf-log/2026-12.md, step 7).
 pub(crate) fn in_pool<R: Send>(
     threads: Option<usize>,
     f: impl FnOnce() -> Result<R> + Send,

@@ -3,7 +3,7 @@
 //!
 //! On a shared virtual machine a virtual processor that has work can still
 //! wait for the host to run it. The guest kernel counts that wait as steal.
-//! On the AMD machine of docs/performance-log.md (step 24) a two-thread bench of
+//! On the AMD machine of docs/perf-log/2026-12.md (step 24) a two-thread bench of
 //! the 10k dam break ran no faster than one thread while steal was 40–47% of
 //! the time its processors wanted, so a figure taken then is the host's, not
 //! the code's. (The Intel machines of steps 15–18 showed no steal while they

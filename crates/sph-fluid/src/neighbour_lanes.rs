@@ -277,7 +277,7 @@ impl<T: Lane> PairGeometry<T> {
     /// denominator for the densities `rho_i` and `rho_j`, called directly:
     /// no closures, which, where the caller is inlined more than once in a
     /// function compiled for a wider instruction set, can stay functions of
-    /// their own compiled without it (docs/performance-log.md, step 20).
+    /// their own compiled without it (docs/perf-log/2026-12.md, step 20).
     #[inline(always)]
     pub fn of_pair<K: Kernel, V: ViscousTerm>(
         rx: T,

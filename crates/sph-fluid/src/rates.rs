@@ -355,7 +355,7 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
 ///
 /// The lane arithmetic is written out here on purpose: moved into a helper
 /// (returning lane arrays, taking a closure, or taking the accumulators) it
-/// still vectorised but ran 20–25% slower (docs/performance-log.md, step 5).
+/// still vectorised but ran 20–25% slower (docs/perf-log/2026-12.md, step 5).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
 fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
     kernel: K,

@@ -5,7 +5,7 @@
 //! It is `rates_avx512.rs` with each chunk of eight neighbours taken as two
 //! halves of four, one [`F64x4`] a field: a field of eight `f64` fills two
 //! AVX2 registers, and the array loop of `rates.rs` that the AVX2 build ran
-//! before kept its lane arrays on the stack (docs/performance-log.md, steps 11
+//! before kept its lane arrays on the stack (docs/perf-log/2026-12.md, steps 11
 //! and 20). Each half keeps its own partial sums, so lane `l` of the chunk
 //! sums exactly what lane `l` of the array loop sums, and the eight are
 //! added in the same order: the same bits (a test compares them). The
@@ -84,7 +84,7 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
             // Skipping them keeps the bits and takes 7.5% off the pair
             // loop's instructions in a flowing run, where the neighbour
             // counts no longer fill whole chunks of eight as they do on the
-            // lattice at rest (docs/performance-log.md, step 25).
+            // lattice at rest (docs/perf-log/2026-12.md, step 25).
             if chunk.len() > LANES / 2 {
                 let t = unsafe {
                     half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r4, r5, r6, r7], inv_w_dx, n)
@@ -130,7 +130,7 @@ unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
     // and y, velocity x and y, density, mass, `(p + p_b)/ρ²`, `R`.
     // No closures here: called more than once, a closure stays a function
     // of its own, compiled without AVX2, and every intrinsic in it a call
-    // (docs/performance-log.md, step 20).
+    // (docs/perf-log/2026-12.md, step 20).
     let rows = [
         rows[0] as *const PairInput as *const f64,
         rows[1] as *const PairInput as *const f64,

@@ -8,7 +8,7 @@
 //! the bits of the array loop (a test compares them). Written with arrays, LLVM computed
 //! the separations two lanes at a time from the rows before the transpose
 //! and moved values through the stack between the loop's blocks
-//! (docs/performance-log.md, step 17).
+//! (docs/perf-log/2026-12.md, step 17).
 
 use crate::neighbour_lanes::{LANES, NeighbourLanes, PairGeometry};
 use crate::pair_terms::{LaneParticle, pair_terms};

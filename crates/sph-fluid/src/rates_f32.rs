@@ -4,7 +4,7 @@
 //! On AVX2 an `f32` register holds eight lanes where an `f64` one holds
 //! four, a particle's inputs fit 32 bytes instead of 64, and the lane loop's
 //! temporaries fit the sixteen registers without spilling
-//! (docs/performance-log.md, steps 13 and 15).
+//! (docs/perf-log/2026-12.md, steps 13 and 15).
 //!
 //! [`PairPrecision::F32`]: crate::PairPrecision::F32
 

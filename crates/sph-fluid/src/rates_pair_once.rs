@@ -50,7 +50,7 @@ const MIN_BLOCK: usize = 256;
 /// A block is at least the span, so its window is itself and the next
 /// block: two colours (one, blocks independent, without pairs). Blocks
 /// of half the span in three colours made no difference that the wedge's
-/// bench could resolve (docs/performance-log.md, step 22).
+/// bench could resolve (docs/perf-log/2026-12.md, step 22).
 pub(crate) fn block_size(span: usize, n: usize) -> Option<Blocks> {
     let size = span.max(MIN_BLOCK);
     let colours = span.div_ceil(size) + 1;

@@ -52,11 +52,11 @@ pub struct FluidSettings {
     pub neighbour_skin_over_h: f64,
     /// The floating-point precision of the fluid's pair loop (Eq. 3–4 and
     /// the viscous term): `F64` (the default) or `F32`, faster on CPUs
-    /// without AVX-512 (docs/performance-log.md, step 15).
+    /// without AVX-512 (docs/perf-log/2026-12.md, step 15).
     pub pair_precision: PairPrecision,
     /// How the `f64` pair loop visits the pairs: `Gather` (the default)
     /// evaluates each pair from both sides, `EachPairOnce` once, its terms
-    /// given to both particles (docs/performance-log.md, step 22).
+    /// given to both particles (docs/perf-log/2026-12.md, step 22).
     pub pair_loop: PairLoop,
     /// The lowest density the integrators' stage updates give a particle,
     /// as a fraction of `ρ0` (not the paper's; `None`, no floor, by

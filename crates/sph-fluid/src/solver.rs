@@ -242,7 +242,7 @@ impl Solver {
         // This evaluation's totals become the next one's `previous_accel` in
         // the stage update that follows (`rk4.rs`), which reads them anyway:
         // a separate copy was one more parallel region an evaluation
-        // (docs/performance-log.md, step 11).
+        // (docs/perf-log/2026-12.md, step 11).
         self.clock.evaluations += 1;
         result.map_err(|source| self.hook_error(source))
     }

@@ -7,7 +7,7 @@
 //! and chosen at run time (as the pair loop is), with the box's periodicity
 //! and what becomes of the running sums as constants. A closure called per particle from
 //! rayon's zipped iterators was a call with its register saves per particle
-//! (docs/performance-log.md, step 16). The arithmetic is the same, operation by
+//! (docs/perf-log/2026-12.md, step 16). The arithmetic is the same, operation by
 //! operation, as the per-particle formulas in the docs below: the results
 //! are the same bits on every CPU (Rust does not fuse a multiply and an add).
 

@@ -112,7 +112,7 @@ const fn pack_table() -> [[i32; 4]; 16] {
 /// particles sorted by cell at the last reordering); other fours go through
 /// the scalar loop. Consecutive particles' positions are two plain loads; a
 /// gather instead was twice as slow as the scalar loop on the Intel machine
-/// of docs/performance-log.md (step 16).
+/// of docs/perf-log/2026-12.md (step 16).
 ///
 /// With `SPLIT`, as for [`append_within_image`]: the neighbours `j > own`
 /// to `slots`, the others to `lower`.
