@@ -74,8 +74,10 @@ fn the_coarse_breakwater_heaves_near_potential_flow_and_keeps_energy_bounded() {
         incident / target,
         k_r * k_r + k_t * k_t
     );
-    // Measured 0.982: the flume's scheme delivers the wave at height even
-    // at H/dx = 2.75; 5% either side for the coarse gauges.
+    // Measured 1.024 with the case's stroke gain (its calibration at the
+    // paper's dx, 1.039), 0.982 at Biésel's stroke: the flume's scheme
+    // delivers the wave at height even at H/dx = 2.75; 5% either side for
+    // the coarse gauges.
     assert!(
         (0.95..=1.05).contains(&(incident / target)),
         "incident H {incident:.4} m against {target} m"
@@ -83,7 +85,7 @@ fn the_coarse_breakwater_heaves_near_potential_flow_and_keeps_energy_bounded() {
     // Measured 0.64. A passive body sends on no more than it receives; the
     // gauges' heights are good to about 5% each, so the sum of squares to 10%.
     assert!(k_r * k_r + k_t * k_t <= 1.1, "K_r {k_r:.3}, K_t {k_t:.3}");
-    // Measured 1.14, 18% under potential flow at 4.2 spacings per draught
+    // Measured 1.13 (1.14 at Biésel's stroke), 19% under potential flow at 4.2 spacings per draught
     // (issue 40 asks for 10% at the paper's resolution). 25% below and
     // 15% above, so that a hull that stops following the wave, or one that
     // resonates, fails.
