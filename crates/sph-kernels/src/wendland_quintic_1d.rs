@@ -97,8 +97,7 @@ mod tests {
     }
 
     /// The one formula gives the branchy one's bits at every `q`, the
-    /// support's edge and beyond included, and four lanes give the scalar
-    /// bits lane by lane (skipped on a CPU without AVX2).
+    /// support's edge and beyond included.
     #[test]
     fn the_lanes_formula_gives_the_branchy_bits() {
         let k = WendlandQuintic1D::new(0.013);
@@ -108,15 +107,29 @@ mod tests {
             assert_eq!(k.value(r).to_bits(), branchy(q).to_bits(), "r = {r}");
         }
         assert_eq!(WendlandQuintic1D::of_q(2.0).to_bits(), 0.0f64.to_bits());
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            for four in rs.chunks_exact(4) {
-                let r = [four[0], four[1], four[2], four[3]];
-                // SAFETY: the CPU was checked for AVX2 above.
-                let lanes = k.value_lanes(unsafe { crate::F64x4::from_array(r) });
-                for (got, r) in lanes.to_array().into_iter().zip(r) {
-                    assert_eq!(got.to_bits(), k.value(r).to_bits());
-                }
+    }
+
+    /// Four AVX2 lanes give the scalar bits lane by lane, over the same `r`
+    /// as above.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[cfg_attr(
+        not(host_avx2),
+        ignore = "this CPU has no AVX2: the AVX2 lanes cannot run here"
+    )]
+    fn four_lanes_give_the_scalar_bits() {
+        assert!(
+            std::arch::is_x86_feature_detected!("avx2"),
+            "built on a CPU with AVX2, run on one without"
+        );
+        let k = WendlandQuintic1D::new(0.013);
+        let rs: Vec<f64> = (0..=2000).map(|n| n as f64 * 1.5e-5).collect();
+        for four in rs.chunks_exact(4) {
+            let r = [four[0], four[1], four[2], four[3]];
+            // SAFETY: the CPU was checked for AVX2 above.
+            let lanes = k.value_lanes(unsafe { crate::F64x4::from_array(r) });
+            for (got, r) in lanes.to_array().into_iter().zip(r) {
+                assert_eq!(got.to_bits(), k.value(r).to_bits());
             }
         }
     }

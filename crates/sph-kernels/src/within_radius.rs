@@ -256,51 +256,55 @@ mod tests {
 
     #[cfg(target_arch = "x86_64")]
     #[test]
+    #[cfg_attr(
+        not(host_avx2),
+        ignore = "this CPU has no AVX2: the AVX2 append cannot run here"
+    )]
     fn the_lanes_keep_what_the_scalar_loop_keeps() {
+        assert!(
+            is_x86_feature_detected!("avx2"),
+            "built on a CPU with AVX2, run on one without"
+        );
         let (positions, candidates, pi, r2) = scene();
         for (start, len) in (0..4).flat_map(|s| (0..=candidates.len() - s).map(move |l| (s, l))) {
             let c = &candidates[start..start + len];
             for own in [5, 64, 1000] {
                 let expected = scalar(&positions, c, pi, own, r2);
                 let mut slots = vec![u32::MAX; len + SLACK];
-                if is_x86_feature_detected!("avx2") {
-                    // SAFETY: AVX2 detected; the candidates index `positions`.
-                    let (n, _) = unsafe {
-                        append_within_avx2::<false>(&positions, c, pi, own, r2, &mut slots, &mut [])
-                    };
-                    assert_eq!(&slots[..n], expected, "candidates {start}..+{len}");
-                    // Split: `j > own` then `j < own`, each in order, from
-                    // the lanes and from the scalar loop alike.
-                    let (up, down): (Vec<u32>, Vec<u32>) = expected.iter().partition(|&&j| j > own);
-                    let mut lower = vec![u32::MAX; len + SLACK];
-                    // SAFETY: as above; `lower` holds the candidates and the slack.
-                    let (a, b) = unsafe {
-                        append_within_avx2::<true>(
-                            &positions, c, pi, own, r2, &mut slots, &mut lower,
-                        )
-                    };
-                    assert_eq!(
-                        (&slots[..a], &lower[..b]),
-                        (&up[..], &down[..]),
-                        "split {start}..+{len}"
-                    );
-                    let (mut s2, mut l2) = (vec![0; len], vec![0; len]);
-                    let (a, b) = append_within_image::<true>(
-                        &positions,
-                        c,
-                        pi,
-                        own,
-                        r2,
-                        &mut s2,
-                        &mut l2,
-                        |d| d,
-                    );
-                    assert_eq!(
-                        (&s2[..a], &l2[..b]),
-                        (&up[..], &down[..]),
-                        "scalar split {start}..+{len}"
-                    );
-                }
+                // SAFETY: AVX2 detected; the candidates index `positions`.
+                let (n, _) = unsafe {
+                    append_within_avx2::<false>(&positions, c, pi, own, r2, &mut slots, &mut [])
+                };
+                assert_eq!(&slots[..n], expected, "candidates {start}..+{len}");
+                // Split: `j > own` then `j < own`, each in order, from
+                // the lanes and from the scalar loop alike.
+                let (up, down): (Vec<u32>, Vec<u32>) = expected.iter().partition(|&&j| j > own);
+                let mut lower = vec![u32::MAX; len + SLACK];
+                // SAFETY: as above; `lower` holds the candidates and the slack.
+                let (a, b) = unsafe {
+                    append_within_avx2::<true>(&positions, c, pi, own, r2, &mut slots, &mut lower)
+                };
+                assert_eq!(
+                    (&slots[..a], &lower[..b]),
+                    (&up[..], &down[..]),
+                    "split {start}..+{len}"
+                );
+                let (mut s2, mut l2) = (vec![0; len], vec![0; len]);
+                let (a, b) = append_within_image::<true>(
+                    &positions,
+                    c,
+                    pi,
+                    own,
+                    r2,
+                    &mut s2,
+                    &mut l2,
+                    |d| d,
+                );
+                assert_eq!(
+                    (&s2[..a], &l2[..b]),
+                    (&up[..], &down[..]),
+                    "scalar split {start}..+{len}"
+                );
             }
         }
     }
