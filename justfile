@@ -28,3 +28,7 @@ lint:
 # A bundled response sweep, published into docs/validation.md: `just sweep barge-roll quick`.
 sweep NAME TIER="quick" *ARGS:
     validation/sweep.sh {{NAME}} {{TIER}} {{ARGS}}
+
+# `sph-cli check`'s cost estimate against real runs, a table for docs/performance.md: `just check-cost full`.
+check-cost TIER="quick":
+    validation/check-cost.sh {{TIER}}

@@ -664,13 +664,14 @@ fn check(case: &case::Case) -> Result<()> {
     // One step to allocate every buffer, then a few on the clock.
     bench::time_steps(&mut solver, &mut flume, 1, 0)?;
     let resident_after = resident_bytes();
-    // The median of single steps, timed for at least 5 steps and 0.3 s
-    // (at most 200): three steps on the clock read up to 1.6 times apart
-    // from one call to the next on a shared machine.
+    // The median of single steps, timed for at least 5 steps and 1 s (at
+    // most 2,000): three steps on the clock read up to 1.6 times apart
+    // from one call to the next on a shared machine, and a window of 0.3 s
+    // now and then caught a slow spell and read 1.4–1.7 times high.
     let mut times = Vec::new();
     let started = std::time::Instant::now();
     let mut blew_up = None;
-    while times.len() < 200 && (times.len() < 5 || started.elapsed().as_secs_f64() < 0.3) {
+    while times.len() < 2000 && (times.len() < 5 || started.elapsed().as_secs_f64() < 1.0) {
         match bench::time_steps(&mut solver, &mut flume, 0, 1) {
             Ok(t) => times.push(t.wall_seconds),
             // A case that fails within its first steps is worth knowing
