@@ -741,6 +741,9 @@ fn check(case: &case::Case) -> Result<()> {
         s.integrator,
         s.integrator.stages()
     );
+    if let Some(plan) = solver.pair_loop_plan() {
+        println!("pair loop   {plan}");
+    }
     println!(
         "steps       ≈ {steps:.0} to t = {} s, output every {} s",
         case.time.end, case.time.output_interval

@@ -163,6 +163,7 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<Summary> {
         core_probes: Some(core_probes),
         stolen_share,
         cpu: crate::cpu::description(),
+        pair_loop: run.solver.pair_loop_plan().map(|plan| plan.to_string()),
         exit_state: match (&failure, interrupted) {
             (Some(_), _) => "failed",
             (None, true) => "interrupted",

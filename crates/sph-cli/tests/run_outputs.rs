@@ -61,6 +61,9 @@ fn a_run_writes_case_snapshots_xdmf_probes_and_summary() {
     if cfg!(target_os = "linux") {
         assert!(summary["cpu"].is_string(), "{}", summary["cpu"]);
     }
+    // The demo takes the default gather; the plan names it.
+    let pair_loop = summary["pair_loop"].as_str().unwrap_or_default();
+    assert!(pair_loop.starts_with("gather in "), "{pair_loop:?}");
     // The resolved case reads back as a case.
     sph_cli::case::load_case_file(&out.join("case.ron")).unwrap();
     // The last snapshot holds every field, fluid first.

@@ -7,6 +7,7 @@
 use crate::artificial_pressure::{artificial_pressure_coefficient, artificial_pressure_factor};
 use crate::continuity::continuity_pair;
 use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_difference};
+use crate::loop_plan::LoopPlan;
 use crate::momentum::pressure_pair;
 use crate::neighbour_lanes::{LANES, LaneGeometry, NeighbourLanes};
 #[cfg(target_arch = "x86_64")]
@@ -14,9 +15,9 @@ use crate::rates_avx2::rates_of_block_avx2;
 #[cfg(target_arch = "x86_64")]
 use crate::rates_avx512::rates_of_block_avx512;
 use crate::rates_f32::{PairInput32, evaluate_fluid_rates_f32};
-use crate::rates_pair_once::{block_size, pair_once_loop};
+use crate::rates_pair_once::{Blocks, pair_once_loop};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
-use crate::{DensityFilter, FluidSettings, PairLoop, PairPrecision, Particles, Tait, Viscosity};
+use crate::{DensityFilter, FluidSettings, PairPrecision, Particles, Tait, Viscosity};
 use glam::DVec2;
 use multiversion::multiversion;
 #[cfg(target_arch = "x86_64")]
@@ -36,6 +37,8 @@ pub struct FluidRates {
     ///
     /// [`PairLoop::EachPairOnce`]: crate::PairLoop::EachPairOnce
     pub(crate) rows: Vec<RateRow>,
+    /// The loop the last evaluation ran; none before the first.
+    pub(crate) plan: Option<LoopPlan>,
 }
 
 /// One particle's `(du/dt, dv/dt, dρ/dt, 0)`, 32 bytes and aligned to
@@ -52,6 +55,12 @@ impl FluidRates {
     pub fn resize(&mut self, n: usize) {
         self.dvel.resize(n, DVec2::ZERO);
         self.drho.resize(n, 0.0);
+    }
+
+    /// The pair loop the last evaluation ran ([`LoopPlan::choose`]); none
+    /// before the first.
+    pub fn plan(&self) -> Option<LoopPlan> {
+        self.plan
     }
 }
 
@@ -178,15 +187,13 @@ pub(crate) struct PairConstants {
     pub(crate) inv_gamma: f64,
     /// `η² = 0.01 h²`, keeping the δ-SPH term finite for close pairs.
     pub(crate) eta2: f64,
-    /// Whether [`PairLoop::EachPairOnce`] was asked for.
-    pub(crate) each_pair_once: bool,
 }
 
 /// Evaluates Eq. 3 and Eq. 4 (with gravity) for every particle into `rates`.
 ///
-/// The kernel and viscosity are chosen here, once, and the particle loop is
-/// generic over them. The loop is a gather: each particle writes only its own
-/// rates, so the result does not depend on the thread count.
+/// The loop is [`LoopPlan::choose`]'s, recorded in `rates` ([`FluidRates::plan`]);
+/// the kernel and viscosity are chosen here, once, and the loop is generic
+/// over them. Every loop gives the same sums whatever the thread count.
 pub fn evaluate_fluid_rates(
     settings: &FluidSettings,
     particles: &Particles,
@@ -195,6 +202,8 @@ pub fn evaluate_fluid_rates(
     bbox: &GridBox,
     rates: &mut FluidRates,
 ) {
+    let (plan, blocks) = LoopPlan::choose(settings, bbox, list, particles.len());
+    rates.plan = Some(plan);
     if settings.pair_precision == PairPrecision::F32 {
         debug_assert_eq!(
             pressure.packed32.len(),
@@ -212,6 +221,7 @@ pub fn evaluate_fluid_rates(
         packed: &pressure.packed,
         list,
         bbox,
+        blocks,
     };
     let h = settings.h();
     match settings.kernel {
@@ -220,12 +230,14 @@ pub fn evaluate_fluid_rates(
     }
 }
 
-/// What the pair loop reads: the packed particles, their neighbours, the box.
+/// What the pair loop reads: the packed particles, their neighbours, the
+/// box, and the blocks each pair once takes them in when the plan is that.
 #[derive(Clone, Copy)]
 pub(crate) struct PairInputs<'a> {
     pub(crate) packed: &'a [PairInput],
     pub(crate) list: &'a NeighbourList,
     pub(crate) bbox: &'a GridBox,
+    pub(crate) blocks: Option<Blocks>,
 }
 
 /// The constants of one evaluation with `settings` and `kernel`.
@@ -244,7 +256,6 @@ pub(crate) fn pair_constants<K: Kernel>(settings: &FluidSettings, kernel: &K) ->
         tait_b: settings.tait_b(),
         inv_gamma: 1.0 / settings.gamma,
         eta2: 0.01 * h * h,
-        each_pair_once: settings.pair_loop == PairLoop::EachPairOnce,
     }
 }
 
@@ -303,9 +314,8 @@ fn with_periodicity<K: Kernel, V: ViscousTerm, const N: u32>(
 /// The pair loop; `N` is the artificial-pressure exponent when it is known
 /// at compile time, 0 for "read it from `c.n`", and `PERIODIC` whether the
 /// box is periodic ([`GridBox::is_periodic`]). Particles go to the threads in blocks;
-/// each block is one call of [`rates_of_block`]. With
-/// [`PairLoop::EachPairOnce`], a list built upper first, no periodicity,
-/// no δ-SPH and a span that leaves enough blocks, `rates_pair_once.rs`
+/// each block is one call of [`rates_of_block`]. Where the plan is each
+/// pair once (its `blocks`, [`LoopPlan::choose`]), `rates_pair_once.rs`
 /// takes the pairs instead.
 fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
     kernel: K,
@@ -316,19 +326,16 @@ fn pair_loop<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>(
 ) {
     const BLOCK: usize = 256;
     rates.resize(inputs.packed.len());
-    if c.each_pair_once && !PERIODIC && c.delta_h_c0 == 0.0 && inputs.list.is_upper_first() {
-        let n = inputs.packed.len();
-        if let Some(blocks) = block_size(inputs.list.span(), n) {
-            return pair_once_loop::<K, V, N>(
-                kernel,
-                visc,
-                &c,
-                inputs.packed,
-                inputs.list,
-                blocks,
-                rates,
-            );
-        }
+    if let Some(blocks) = inputs.blocks {
+        return pair_once_loop::<K, V, N>(
+            kernel,
+            visc,
+            &c,
+            inputs.packed,
+            inputs.list,
+            blocks,
+            rates,
+        );
     }
     rates
         .dvel
@@ -380,7 +387,9 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>
         unsafe { rates_of_block_avx2::<K, V, N>(&kernel, &visc, c, inputs, first, dvel, drho) };
         return;
     }
-    let PairInputs { packed, list, bbox } = inputs;
+    let PairInputs {
+        packed, list, bbox, ..
+    } = inputs;
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
         let a = &packed[i];

@@ -232,7 +232,6 @@ pub(crate) mod tests {
                 tait_b: settings.tait_b(),
                 inv_gamma: 1.0 / settings.gamma,
                 eta2: 0.01 * h * h,
-                each_pair_once: false,
             };
             let compare =
                 |name: &str, got: (Vec<DVec2>, Vec<f64>), want: (Vec<DVec2>, Vec<f64>)| {
@@ -258,6 +257,7 @@ pub(crate) mod tests {
                 packed: &packed,
                 list: cache.list(),
                 bbox: cache.bbox(),
+                blocks: None,
             };
             let block = |rates: &dyn Fn(&mut [DVec2], &mut [f64])| {
                 let (mut dvel, mut drho) = (vec![DVec2::ZERO; n], vec![0.0; n]);

@@ -80,7 +80,9 @@ pub(crate) fn pair_once_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     rates: &mut FluidRates,
 ) {
     debug_assert!(list.is_upper_first() && blocks.size * (blocks.colours - 1) >= list.span());
-    let FluidRates { dvel, drho, rows } = rates;
+    let FluidRates {
+        dvel, drho, rows, ..
+    } = rates;
     rows.resize(packed.len(), RateRow::default());
     in_blocks(c, packed.len(), blocks, rows, dvel, drho, |range, rates| {
         rates_of_block::<K, V, N>(kernel, visc, c, packed, list, range, rates)
@@ -573,7 +575,12 @@ mod tests {
                 });
             }
         }
-        FluidRates { dvel, drho, rows }
+        FluidRates {
+            dvel,
+            drho,
+            rows,
+            plan: None,
+        }
     }
 
     /// The portable loop gives the AVX2 loop's bits (skipped on a CPU

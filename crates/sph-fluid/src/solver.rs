@@ -1,6 +1,7 @@
 //! The fluid solver: state, neighbours and the step, composed from the small pieces.
 
 use crate::hooks::{Coupling, Stage};
+use crate::loop_plan::LoopPlan;
 use crate::neighbours::NeighbourCache;
 use crate::phase_times::{PhaseTimes, seconds_since};
 use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
@@ -540,6 +541,12 @@ impl Solver {
     /// (and always without one, [`FluidSettings::density_floor`]).
     pub fn density_floor_hits(&self) -> u64 {
         self.floor_hits
+    }
+
+    /// The pair loop the last rate evaluation ran (docs/performance.md,
+    /// "Which pair loop runs"); none before the first step.
+    pub fn pair_loop_plan(&self) -> Option<LoopPlan> {
+        self.rates.plan()
     }
 
     /// Wall time by phase since the solver was made.

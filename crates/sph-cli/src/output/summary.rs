@@ -76,6 +76,11 @@ pub struct Summary {
     /// Absent from older files.
     #[serde(default)]
     pub cpu: Option<String>,
+    /// The fluid pair loop the last evaluation ran, for example "each pair
+    /// once, f64, AVX2" (docs/performance.md, "Which pair loop runs").
+    /// Absent from older files and from a run that took no step.
+    #[serde(default)]
+    pub pair_loop: Option<String>,
     /// `completed`, `interrupted` or `failed`.
     pub exit_state: String,
     /// The error, when failed.
