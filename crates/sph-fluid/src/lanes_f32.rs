@@ -2,7 +2,7 @@
 //! `f32` array per field: the gather of `rates_f32.rs`.
 
 use crate::neighbour_lanes::lane_inputs;
-use crate::rates_f32::PairInput32;
+use crate::pair_data::PairInput32;
 
 /// Neighbours evaluated together: eight `f32` fill an AVX2 register, as
 /// eight `f64` fill an AVX-512 one.

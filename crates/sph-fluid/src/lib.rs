@@ -27,6 +27,7 @@ mod loop_plan;
 pub mod momentum;
 mod neighbour_lanes;
 mod neighbours;
+mod pair_data;
 mod pair_terms;
 mod particles;
 mod phase_times;
@@ -52,9 +53,10 @@ pub use error::{FluidError, HookError};
 pub use hooks::{Coupling, Stage};
 pub use loop_plan::{LoopKind, LoopPlan, Simd};
 pub use neighbours::NeighbourCache;
+pub use pair_data::{FluidRates, PressureFields};
 pub use particles::Particles;
 pub use phase_times::PhaseTimes;
-pub use rates::{FluidRates, PressureFields, evaluate_fluid_rates};
+pub use rates::evaluate_fluid_rates;
 pub use settings::{
     ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, PairLoop, PairPrecision,
     Shifting, TimeStepLimits, Viscosity,

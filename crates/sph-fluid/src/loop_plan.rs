@@ -3,7 +3,6 @@
 //! the box, the neighbour list and the CPU, and reported by `summary.json`
 //! and `sph-cli check`.
 
-use crate::rates_pair_once::{Blocks, block_size};
 use crate::{DensityFilter, FluidSettings, PairLoop, PairPrecision};
 use serde::Serialize;
 use sph_kernels::{GridBox, NeighbourList};
@@ -128,6 +127,35 @@ fn cpu_simd() -> Simd {
         }
     }
     Simd::Portable
+}
+
+/// The smallest block, so that a list with a small span still makes
+/// blocks worth a thread's time.
+const MIN_BLOCK: usize = 256;
+
+/// The blocks for a list of span `span` over `n` particles, or `None`
+/// when they would be too few to share between two threads (fewer than
+/// two a colour), where the gather serves better.
+///
+/// A block is at least the span, so its window is itself and the next
+/// block: two colours (one, blocks independent, without pairs). Blocks
+/// of half the span in three colours made no difference that the wedge's
+/// bench could resolve (docs/perf-log/2026-12.md, step 22).
+pub(crate) fn block_size(span: usize, n: usize) -> Option<Blocks> {
+    let size = span.max(MIN_BLOCK);
+    let colours = span.div_ceil(size) + 1;
+    (n.div_ceil(size) >= 2 * colours).then_some(Blocks { size, colours })
+}
+
+/// How each pair once splits the particles (`rates_pair_once.rs`,
+/// `in_blocks`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Blocks {
+    /// Particles a block.
+    pub(crate) size: usize,
+    /// Blocks a window: a block writes into its own and the next
+    /// `colours - 1`, so blocks `colours` apart run at once.
+    pub(crate) colours: usize,
 }
 
 #[cfg(test)]

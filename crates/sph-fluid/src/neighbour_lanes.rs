@@ -5,7 +5,7 @@
 // the vectoriser reads best, and clearer than zipping six iterators.
 #![allow(clippy::needless_range_loop)]
 
-use crate::rates::PairInput;
+use crate::pair_data::PairInput;
 use crate::viscosity::ViscousTerm;
 #[cfg(target_arch = "x86_64")]
 use sph_kernels::F64x8;

@@ -7,7 +7,7 @@ use crate::artificial_pressure::artificial_pressure_factor_lanes;
 use crate::continuity::continuity_pair_lanes;
 use crate::momentum::pressure_pair_lanes;
 use crate::neighbour_lanes::PairGeometry;
-use crate::rates::PairInput;
+use crate::pair_data::PairInput;
 use crate::viscosity::{ViscousLanes, ViscousTerm};
 use sph_kernels::Lane;
 

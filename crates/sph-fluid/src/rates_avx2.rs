@@ -12,8 +12,8 @@
 //! terms are `pair_terms.rs`'s, as in the AVX-512 block.
 
 use crate::neighbour_lanes::{LANES, PairGeometry, lane_inputs};
+use crate::pair_data::{PairConstants, PairInput, PairInputs};
 use crate::pair_terms::{LaneParticle, pair_terms};
-use crate::rates::{PairConstants, PairInput, PairInputs};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use sph_kernels::{F64x4, Kernel};

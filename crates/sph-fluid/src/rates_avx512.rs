@@ -11,8 +11,8 @@
 //! (docs/perf-log/2026-12.md, step 17).
 
 use crate::neighbour_lanes::{LANES, NeighbourLanes, PairGeometry};
+use crate::pair_data::{PairConstants, PairInputs};
 use crate::pair_terms::{LaneParticle, pair_terms};
-use crate::rates::{PairConstants, PairInputs};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use sph_kernels::{F64x8, Kernel, Lane};
@@ -106,7 +106,7 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::rates::{PairInput, pack_particle};
+    use crate::pair_data::{PairInput, pack_particle};
     use crate::viscosity::{ArtificialViscosity, LoShao};
     use crate::{FluidSettings, NeighbourCache, Tait};
     use sph_kernels::{CubicSpline, GridBox, WendlandC2};

@@ -16,7 +16,7 @@ use crate::continuity::continuity_pair_f32;
 use crate::density_diffusion::{density_diffusion_pair_f32, hydrostatic_density_difference_f32};
 use crate::lanes_f32::{LANES, Lanes32};
 use crate::momentum::pressure_pair_f32;
-use crate::rates::{FluidRates, PairInput};
+use crate::pair_data::{FluidRates, PairInput32};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair32, ViscousTerm};
 use crate::{DensityFilter, FluidSettings, Viscosity};
 use glam::{DVec2, Vec2};
@@ -32,47 +32,6 @@ use sph_kernels::{
 /// `1/(r d)`: far below any particle spacing, and high enough that `1/(r d)`
 /// stays finite in `f32` for every denominator `d` above 1e-26.
 const R_FLOOR: f32 = 1e-12;
-
-/// [`PairInput`] rounded to `f32`, with the position relative to the
-/// domain's lower corner: 32 bytes, one AVX2 register.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-#[repr(C, align(32))]
-pub struct PairInput32 {
-    /// Position relative to the domain's lower corner, x.
-    pub x: f32,
-    /// Position relative to the domain's lower corner, y.
-    pub y: f32,
-    /// Velocity x.
-    pub vx: f32,
-    /// Velocity y.
-    pub vy: f32,
-    /// Density.
-    pub rho: f32,
-    /// Mass.
-    pub mass: f32,
-    /// `(p + p_b)/ρ²`.
-    pub p_rho2: f32,
-    /// `R` of the artificial pressure.
-    pub r_art: f32,
-}
-
-impl PairInput32 {
-    /// `input` rounded to `f32`, its position taken from `origin`.
-    #[inline]
-    pub fn new(input: &PairInput, origin: DVec2) -> Self {
-        let rel = input.pos - origin;
-        Self {
-            x: rel.x as f32,
-            y: rel.y as f32,
-            vx: input.vel.x as f32,
-            vy: input.vel.y as f32,
-            rho: input.rho as f32,
-            mass: input.mass as f32,
-            p_rho2: input.p_rho2 as f32,
-            r_art: input.r_art as f32,
-        }
-    }
-}
 
 /// Constants of one evaluation, shared by all pairs, in `f32`.
 #[derive(Debug, Clone, Copy)]

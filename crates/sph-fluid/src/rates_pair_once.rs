@@ -25,9 +25,10 @@
 //!
 //! [`PairLoop::EachPairOnce`]: crate::PairLoop::EachPairOnce
 
+use crate::loop_plan::Blocks;
 use crate::neighbour_lanes::{PairGeometry, padded_indices};
+use crate::pair_data::{FluidRates, PairConstants, PairInput, RateRow};
 use crate::pair_terms::{LaneParticle, pair_terms};
-use crate::rates::{FluidRates, PairConstants, PairInput, RateRow};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use multiversion::multiversion;
@@ -39,37 +40,9 @@ use sph_kernels::{Kernel, NeighbourList};
 /// Neighbours a chunk: four `f64` lanes, one AVX2 register a field.
 const LANES: usize = 4;
 
-/// The smallest block, so that a list with a small span still makes
-/// blocks worth a thread's time.
-const MIN_BLOCK: usize = 256;
-
-/// The blocks for a list of span `span` over `n` particles, or `None`
-/// when they would be too few to share between two threads (fewer than
-/// two a colour), where the gather serves better.
-///
-/// A block is at least the span, so its window is itself and the next
-/// block: two colours (one, blocks independent, without pairs). Blocks
-/// of half the span in three colours made no difference that the wedge's
-/// bench could resolve (docs/perf-log/2026-12.md, step 22).
-pub(crate) fn block_size(span: usize, n: usize) -> Option<Blocks> {
-    let size = span.max(MIN_BLOCK);
-    let colours = span.div_ceil(size) + 1;
-    (n.div_ceil(size) >= 2 * colours).then_some(Blocks { size, colours })
-}
-
-/// How the particles are split for [`in_blocks`].
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Blocks {
-    /// Particles a block.
-    size: usize,
-    /// Blocks a window: a block writes into its own and the next
-    /// `colours - 1`, so blocks `colours` apart run at once.
-    colours: usize,
-}
-
 /// Eq. 3 and Eq. 4 (with gravity) for every particle into `rates`
-/// (sized to the particles), each pair once, in `blocks` ([`block_size`]
-/// of the list's span). `list` must be built upper first.
+/// (sized to the particles), each pair once, in `blocks` (the plan's,
+/// `loop_plan::block_size` of the list's span). `list` must be built upper first.
 pub(crate) fn pair_once_loop<K: Kernel, V: ViscousTerm, const N: u32>(
     kernel: K,
     visc: V,
@@ -366,7 +339,9 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rates::{PressureFields, evaluate_fluid_rates};
+    use crate::loop_plan::block_size;
+    use crate::pair_data::PressureFields;
+    use crate::rates::evaluate_fluid_rates;
     use crate::{FluidSettings, NeighbourCache, PairLoop, Particles, Tait, Viscosity};
     use sph_kernels::{CubicSpline, GridBox, KernelKind, WendlandC2};
 
@@ -557,7 +532,7 @@ mod tests {
         let n = particles.len();
         let h = settings.h();
         let block = block_size(cache.list().span(), n).unwrap();
-        let c = crate::rates::pair_constants(settings, &kernel);
+        let c = crate::pair_data::pair_constants(settings, &kernel);
         let (mut dvel, mut drho) = (vec![DVec2::ZERO; n], vec![0.0; n]);
         let mut rows = vec![RateRow::default(); n];
         let (packed, list) = (&pressure.packed, cache.list());

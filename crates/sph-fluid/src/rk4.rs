@@ -3,9 +3,8 @@
 use crate::FluidError;
 use crate::PairPrecision;
 use crate::hooks::Coupling;
+use crate::pair_data::{FluidRates, PairInput, PairInput32, pack_particle};
 use crate::phase_times::seconds_since;
-use crate::rates::{FluidRates, PairInput, pack_particle};
-use crate::rates_f32::PairInput32;
 use crate::solver::Solver;
 use crate::stage_update::{self, Advance, CHUNK, EachNewState, StartArrays, StateArrays, Sums};
 use crate::timestep::{TimeStep, stable_time_step};
@@ -372,7 +371,7 @@ impl StepBuffers {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rates::PressureFields;
+    use crate::pair_data::PressureFields;
     use crate::{FluidSettings, Particles};
     use sph_kernels::GridBox;
 

@@ -3,8 +3,9 @@
 use crate::hooks::{Coupling, Stage};
 use crate::loop_plan::LoopPlan;
 use crate::neighbours::NeighbourCache;
+use crate::pair_data::{FluidRates, PressureFields};
 use crate::phase_times::{PhaseTimes, seconds_since};
-use crate::rates::{FluidRates, PressureFields, evaluate_fluid_rates};
+use crate::rates::evaluate_fluid_rates;
 use crate::rk4::StepBuffers;
 use crate::shepard::{Hydrostatic, ShepardSum, shepard_sums};
 use crate::shifting::{concentration_gradient, shifting_diffusivity};
