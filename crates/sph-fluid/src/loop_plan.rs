@@ -3,7 +3,8 @@
 //! the box, the neighbour list and the CPU, and reported by `summary.json`
 //! and `sph-cli check`.
 
-use crate::{DensityFilter, FluidSettings, PairLoop, PairPrecision};
+use crate::pair_data::delta_h_c0;
+use crate::{FluidSettings, PairLoop, PairPrecision};
 use serde::Serialize;
 use sph_kernels::{GridBox, NeighbourList};
 use std::fmt;
@@ -64,11 +65,7 @@ impl LoopPlan {
             };
             return (plan, None);
         }
-        // δ-SPH's `δ h c0`, as the loops read it (`PairConstants`).
-        let delta_sph = match settings.density_filter {
-            DensityFilter::DeltaSph { delta } => delta * settings.h() * settings.c0 != 0.0,
-            _ => false,
-        };
+        let delta_sph = delta_h_c0(settings) != 0.0;
         let plain_box = !bbox.is_periodic() && !delta_sph;
         let once = settings.pair_loop == PairLoop::EachPairOnce && plain_box;
         if once
@@ -161,6 +158,7 @@ pub(crate) struct Blocks {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::DensityFilter;
     use glam::DVec2;
 
     fn lattice(n_side: usize, dx: f64) -> Vec<DVec2> {
