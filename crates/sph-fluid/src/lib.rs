@@ -17,6 +17,7 @@
 
 pub mod analytic;
 pub mod artificial_pressure;
+mod composite;
 pub mod continuity;
 pub mod density_diffusion;
 mod eos;
@@ -48,6 +49,7 @@ mod symplectic;
 mod timestep;
 pub mod viscosity;
 
+pub use composite::Composite;
 pub use eos::Tait;
 pub use error::{FluidError, HookError};
 pub use hooks::{Coupling, Stage};

@@ -2,65 +2,58 @@
 
 use crate::sponge::SpongeLayer;
 use sph_bodies::Bodies;
-use sph_bodies::fluid::kernels::Permutation;
-use sph_bodies::fluid::shepard::ShepardSum;
-use sph_bodies::fluid::{Coupling, FluidRates, HookError, Particles, Stage};
+use sph_bodies::fluid::{Composite, Coupling, HookError, Particles};
 
 /// A numerical wave flume: the walls and bodies (the paddle among them) and
-/// the sponge layers that absorb the waves after each step.
+/// the sponge layers that absorb the waves after each step. It takes part in
+/// the step as its two parts in order ([`Composite`]): the bodies first, then
+/// the sponges.
 #[derive(Debug, Clone)]
 pub struct Flume {
     /// Walls, bodies, the paddle.
     pub bodies: Bodies,
     /// Sponge layers.
-    pub sponges: Vec<SpongeLayer>,
+    pub sponges: Sponges,
+}
+
+impl Flume {
+    /// The bodies `bodies` and the sponge layers `layers` of a flume whose
+    /// fluid spacing is `dx`.
+    pub fn new(bodies: Bodies, layers: Vec<SpongeLayer>, dx: f64) -> Self {
+        Flume {
+            bodies,
+            sponges: Sponges { layers, dx },
+        }
+    }
+}
+
+impl Composite for Flume {
+    type First = Bodies;
+    type Second = Sponges;
+
+    fn parts(&self) -> (&Bodies, &Sponges) {
+        (&self.bodies, &self.sponges)
+    }
+
+    fn parts_mut(&mut self) -> (&mut Bodies, &mut Sponges) {
+        (&mut self.bodies, &mut self.sponges)
+    }
+}
+
+/// Sponge layers (Eq. 19–21), which damp the fluid after each step.
+#[derive(Debug, Clone)]
+pub struct Sponges {
+    /// The layers, applied in order.
+    pub layers: Vec<SpongeLayer>,
     /// The fluid spacing (Δx of Eq. 19).
     pub dx: f64,
 }
 
-impl Coupling for Flume {
-    fn ode_len(&self) -> usize {
-        self.bodies.ode_len()
-    }
-
-    fn read_ode(&self, y: &mut [f64]) {
-        self.bodies.read_ode(y);
-    }
-
-    fn write_ode(&mut self, t: f64, y: &[f64]) {
-        self.bodies.write_ode(t, y);
-    }
-
-    fn stage_rates(
-        &mut self,
-        stage: &Stage<'_>,
-        rates: &mut FluidRates,
-        ode_rates: &mut [f64],
-    ) -> Result<(), HookError> {
-        self.bodies.stage_rates(stage, rates, ode_rates)
-    }
-
-    fn max_time_step(&self) -> f64 {
-        self.bodies.max_time_step()
-    }
-
-    fn after_step(&mut self, t: f64, dt: f64, particles: &mut Particles) -> Result<(), HookError> {
-        self.bodies.after_step(t, dt, particles)?;
-        for s in &self.sponges {
+impl Coupling for Sponges {
+    fn after_step(&mut self, _t: f64, dt: f64, particles: &mut Particles) -> Result<(), HookError> {
+        for s in &self.layers {
             s.apply(particles, self.dx, dt);
         }
         Ok(())
-    }
-
-    fn add_concentration_gradient(&self, stage: &Stage<'_>, grad_c: &mut [glam::DVec2]) {
-        self.bodies.add_concentration_gradient(stage, grad_c);
-    }
-
-    fn add_shepard_sums(&self, stage: &Stage<'_>, sums: &mut [ShepardSum]) {
-        self.bodies.add_shepard_sums(stage, sums);
-    }
-
-    fn fluid_reordered(&mut self, perm: &Permutation) {
-        self.bodies.fluid_reordered(perm);
     }
 }

@@ -40,11 +40,7 @@ fn the_flume_passes_the_walls_share_of_the_filter_and_the_shifting_on() {
         ..BoundarySettings::for_depth(0.2, 9.81)
     };
     let bodies = Bodies::new(boundary, &settings, vec![floor]).unwrap();
-    let flume = Flume {
-        bodies: bodies.clone(),
-        sponges: Vec::new(),
-        dx,
-    };
+    let flume = Flume::new(bodies.clone(), Vec::new(), dx);
     let bbox = GridBox::new(DVec2::new(-0.2, -0.2), DVec2::new(0.7, 0.5));
     let mut cache = NeighbourCache::new(bbox, 2.0 * settings.h(), 0.0).unwrap();
     cache.rebuild(&fluid.pos).unwrap();

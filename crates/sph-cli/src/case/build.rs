@@ -415,11 +415,7 @@ pub fn build(case: &Case) -> anyhow::Result<Built> {
         });
     }
     let bodies = Bodies::new(case.boundary, &case.fluid, specs)?;
-    let flume = Flume {
-        bodies,
-        sponges: case.sponges.clone(),
-        dx: case.fluid.dx,
-    };
+    let flume = Flume::new(bodies, case.sponges.clone(), case.fluid.dx);
     let d = case.domain;
     let bbox = GridBox::new(d.min, d.max).with_periodic(d.periodic_x, d.periodic_y);
     let solver = Solver::new(case.fluid.clone(), bbox, fluid)?;
