@@ -22,7 +22,9 @@ pub mod continuity;
 pub mod density_diffusion;
 mod eos;
 mod error;
+mod fluid_state;
 mod hooks;
+mod integrator;
 mod lanes_f32;
 mod loop_plan;
 pub mod momentum;
@@ -32,6 +34,7 @@ mod pair_data;
 mod pair_terms;
 mod particles;
 mod phase_times;
+mod prepare;
 mod rates;
 #[cfg(target_arch = "x86_64")]
 mod rates_avx2;
@@ -44,6 +47,7 @@ mod settings;
 pub mod shepard;
 pub mod shifting;
 mod solver;
+mod stage_pass;
 mod stage_update;
 mod symplectic;
 mod timestep;
@@ -52,6 +56,7 @@ pub mod viscosity;
 pub use composite::Composite;
 pub use eos::Tait;
 pub use error::{FluidError, HookError};
+pub use fluid_state::Clock;
 pub use hooks::{Coupling, Stage};
 pub use loop_plan::{LoopKind, LoopPlan, Simd};
 pub use neighbours::NeighbourCache;
@@ -63,7 +68,7 @@ pub use settings::{
     ArtificialPressure, DensityFilter, FluidSettings, IntegratorKind, PairLoop, PairPrecision,
     Shifting, TimeStepLimits, Viscosity,
 };
-pub use solver::{Clock, Solver};
+pub use solver::Solver;
 pub use timestep::{TimeStep, stable_time_step};
 
 pub use sph_kernels as kernels;

@@ -3,7 +3,6 @@
 //! the box, the neighbour list and the CPU, and reported by `summary.json`
 //! and `sph-cli check`.
 
-use crate::pair_data::delta_h_c0;
 use crate::{FluidSettings, PairLoop, PairPrecision};
 use serde::Serialize;
 use sph_kernels::{GridBox, NeighbourList};
@@ -65,7 +64,7 @@ impl LoopPlan {
             };
             return (plan, None);
         }
-        let delta_sph = delta_h_c0(settings) != 0.0;
+        let delta_sph = settings.delta_h_c0() != 0.0;
         let plain_box = !bbox.is_periodic() && !delta_sph;
         let once = settings.pair_loop == PairLoop::EachPairOnce && plain_box;
         if once

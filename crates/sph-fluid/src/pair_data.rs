@@ -5,7 +5,7 @@
 
 use crate::artificial_pressure::artificial_pressure_coefficient;
 use crate::loop_plan::{Blocks, LoopPlan};
-use crate::{DensityFilter, FluidSettings, PairPrecision, Particles, Tait};
+use crate::{FluidSettings, PairPrecision, Particles, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
 use sph_kernels::{GridBox, Kernel, NeighbourList};
@@ -233,20 +233,10 @@ pub(crate) fn pair_constants<K: Kernel>(settings: &FluidSettings, kernel: &K) ->
         artificial: settings.artificial_pressure.enabled,
         n: settings.artificial_pressure.n,
         inv_w_dx: 1.0 / kernel.value(settings.dx),
-        delta_h_c0: delta_h_c0(settings),
+        delta_h_c0: settings.delta_h_c0(),
         rho0: settings.rho0,
         tait_b: settings.tait_b(),
         inv_gamma: 1.0 / settings.gamma,
         eta2: 0.01 * h * h,
-    }
-}
-
-/// `δ h c0` of the δ-SPH term (Molteni & Colagrossi 2009) with `settings`;
-/// 0 when it is off. The loops add the term, and the plan keeps the SIMD
-/// loops out, only where it is not 0.
-pub(crate) fn delta_h_c0(settings: &FluidSettings) -> f64 {
-    match settings.density_filter {
-        DensityFilter::DeltaSph { delta } => delta * settings.h() * settings.c0,
-        _ => 0.0,
     }
 }

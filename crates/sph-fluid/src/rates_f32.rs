@@ -18,7 +18,7 @@ use crate::lanes_f32::{LANES, Lanes32};
 use crate::momentum::pressure_pair_f32;
 use crate::pair_data::{FluidRates, PairInput32};
 use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair32, ViscousTerm};
-use crate::{DensityFilter, FluidSettings, Viscosity};
+use crate::{FluidSettings, Viscosity};
 use glam::{DVec2, Vec2};
 use multiversion::multiversion;
 #[cfg(target_arch = "x86_64")]
@@ -96,10 +96,7 @@ fn with_viscosity<K: Kernel>(
         artificial: settings.artificial_pressure.enabled,
         n: settings.artificial_pressure.n.unsigned_abs(),
         inv_w_dx: (1.0 / kernel.value(settings.dx)) as f32,
-        delta_h_c0: match settings.density_filter {
-            DensityFilter::DeltaSph { delta } => (delta * h * settings.c0) as f32,
-            _ => 0.0,
-        },
+        delta_h_c0: settings.delta_h_c0() as f32,
         rho0: settings.rho0 as f32,
         tait_b: settings.tait_b() as f32,
         inv_gamma: (1.0 / settings.gamma) as f32,

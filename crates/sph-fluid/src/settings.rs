@@ -107,6 +107,17 @@ impl FluidSettings {
         self.c0 * self.c0 * self.rho0 / self.gamma
     }
 
+    /// `δ h c0` of the δ-SPH term (Molteni & Colagrossi 2009, Eq. 9), 0 when
+    /// the density filter is not [`DensityFilter::DeltaSph`]. The pair loops
+    /// add the term, and the loop plan keeps the SIMD loops out, only where
+    /// it is not 0.
+    pub fn delta_h_c0(&self) -> f64 {
+        match self.density_filter {
+            DensityFilter::DeltaSph { delta } => delta * self.h() * self.c0,
+            _ => 0.0,
+        }
+    }
+
     /// The density floor in kg/m³ ([`FluidSettings::density_floor`] times
     /// `ρ0`), or −∞ without one.
     pub fn min_density(&self) -> f64 {

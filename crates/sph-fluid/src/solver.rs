@@ -1,66 +1,41 @@
 //! The fluid solver: state, neighbours and the step, composed from the small pieces.
 
+use crate::fluid_state::FluidState;
 use crate::hooks::{Coupling, Stage};
+use crate::integrator::Integrator;
 use crate::loop_plan::LoopPlan;
 use crate::neighbours::NeighbourCache;
-use crate::pair_data::{FluidRates, PressureFields};
 use crate::phase_times::{PhaseTimes, seconds_since};
-use crate::rates::evaluate_fluid_rates;
-use crate::rk4::StepBuffers;
+use crate::rk4::Rk4;
 use crate::shepard::{Hydrostatic, ShepardSum, shepard_sums};
 use crate::shifting::{concentration_gradient, shifting_diffusivity};
+use crate::symplectic::Symplectic;
 use crate::timestep::TimeStep;
 use crate::{
-    DensityFilter, FluidError, FluidSettings, IntegratorKind, PairLoop, PairPrecision, Particles,
-    Shifting, Tait,
+    Clock, DensityFilter, FluidError, FluidSettings, IntegratorKind, PairLoop, PairPrecision,
+    Particles, Shifting, Tait,
 };
 use glam::DVec2;
 use rayon::prelude::*;
-use sph_kernels::{CellGrid, GridBox, NeighbourError};
+use sph_kernels::{CellGrid, GridBox};
 use std::time::Instant;
-
-/// Where the run is in time.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Clock {
-    /// Simulated time, s.
-    pub time: f64,
-    /// Completed steps.
-    pub step: u64,
-    /// Rate evaluations so far (four per RK4 step, two per symplectic one).
-    pub evaluations: u64,
-}
 
 /// The WCSPH fluid solver of the paper's Section 2.
 ///
 /// It owns the fluid particles and advances them, together with whatever a
-/// [`Coupling`] adds (boundaries, bodies), by one step at a time.
-#[derive(Debug, Clone)]
+/// [`Coupling`] adds (boundaries, bodies), by one step at a time: the
+/// integrator the settings name takes the step, then the filters and the
+/// coupling's `after_step` act on the new state.
+#[derive(Debug)]
 pub struct Solver {
-    pub(crate) settings: FluidSettings,
-    pub(crate) eos: Tait,
-    pub(crate) particles: Particles,
-    pub(crate) neighbours: NeighbourCache,
-    pub(crate) pressure: PressureFields,
-    pub(crate) rates: FluidRates,
-    /// The last evaluation's total accelerations, every coupling's share
-    /// included (empty before the first): during an evaluation, the previous
-    /// one's.
-    pub(crate) previous_accel: Vec<DVec2>,
-    /// The other buffer of `previous_accel`'s reordering.
-    accel_scratch: Vec<DVec2>,
-    pub(crate) buffers: StepBuffers,
-    pub(crate) clock: Clock,
-    pub(crate) last_step: Option<TimeStep>,
+    /// The particles, neighbours, pressures, rates, clock and phase timers.
+    fluid: FluidState,
+    integrator: Box<dyn Integrator>,
+    last_step: Option<TimeStep>,
     shepard_scratch: Vec<ShepardSum>,
     shift_scratch: Vec<DVec2>,
-    /// Set by the RK4 stage update when it has already packed the pressure
-    /// fields of the new state, to the largest displacement since the
-    /// neighbour build it measured; taken by the next evaluation.
-    pub(crate) prepared: Option<f64>,
     /// Positions were handed out mutably and may lie outside a periodic box.
     unwrapped: bool,
-    /// Wall time by phase so far.
-    pub(crate) phases: PhaseTimes,
     /// Particles found at the density floor at the end of a step, summed
     /// over the steps ([`FluidSettings::density_floor`]).
     floor_hits: u64,
@@ -88,24 +63,14 @@ impl Solver {
             settings.pair_loop == PairLoop::EachPairOnce
                 && settings.pair_precision == PairPrecision::F64,
         );
-        let eos = Tait::new(settings.rho0, settings.c0, settings.gamma);
+        let integrator = integrator(settings.integrator);
         Ok(Self {
-            settings,
-            eos,
-            particles,
-            neighbours,
-            pressure: PressureFields::default(),
-            rates: FluidRates::default(),
-            previous_accel: Vec::new(),
-            accel_scratch: Vec::new(),
-            buffers: StepBuffers::default(),
-            clock: Clock::default(),
+            fluid: FluidState::new(settings, particles, neighbours),
+            integrator,
             last_step: None,
             shepard_scratch: Vec::new(),
             shift_scratch: Vec::new(),
-            prepared: None,
             unwrapped: false,
-            phases: PhaseTimes::default(),
             floor_hits: 0,
         })
     }
@@ -116,20 +81,17 @@ impl Solver {
     /// be continued; the caller keeps its last good output.
     pub fn step(&mut self, coupling: &mut dyn Coupling) -> Result<TimeStep, FluidError> {
         if std::mem::take(&mut self.unwrapped) {
-            wrap_positions(self.neighbours.bbox(), &mut self.particles);
+            wrap_positions(self.fluid.neighbours.bbox(), &mut self.fluid.particles);
         }
-        if !self.neighbours.is_valid(&self.particles.pos) {
-            self.rebuild_sorted(coupling)?;
+        if !self.fluid.neighbours.is_valid(&self.fluid.particles.pos) {
+            self.fluid.rebuild_sorted(coupling)?;
         }
-        let ts = match self.settings.integrator {
-            IntegratorKind::Rk4 => self.rk4_step(coupling)?,
-            IntegratorKind::Symplectic => self.symplectic_step(coupling)?,
-        };
-        self.clock.step += 1;
-        self.clock.time += ts.dt;
-        match self.settings.density_filter {
+        let ts = self.integrator.step(&mut self.fluid, coupling)?;
+        self.fluid.clock.step += 1;
+        self.fluid.clock.time += ts.dt;
+        match self.fluid.settings.density_filter {
             DensityFilter::Shepard { every } | DensityFilter::HydrostaticShepard { every }
-                if self.clock.step.is_multiple_of(u64::from(every)) =>
+                if self.fluid.clock.step.is_multiple_of(u64::from(every)) =>
             {
                 self.apply_shepard_filter(coupling)?;
             }
@@ -138,115 +100,19 @@ impl Solver {
         if let Shifting::Lind {
             a,
             max_shift_over_dx,
-        } = self.settings.shifting
+        } = self.fluid.settings.shifting
         {
-            let cap = max_shift_over_dx.map_or(f64::INFINITY, |m| m * self.settings.dx);
+            let cap = max_shift_over_dx.map_or(f64::INFINITY, |m| m * self.fluid.settings.dx);
             self.apply_shifting(a, cap, ts.dt, coupling)?;
         }
-        let (t, dt) = (self.clock.time, ts.dt);
+        let (t, dt) = (self.fluid.clock.time, ts.dt);
         let start = Instant::now();
-        let after = coupling.after_step(t, dt, &mut self.particles);
-        self.phases.coupling += seconds_since(start);
-        after.map_err(|source| self.hook_error(source))?;
+        let after = coupling.after_step(t, dt, &mut self.fluid.particles);
+        self.fluid.phases.coupling += seconds_since(start);
+        after.map_err(|source| self.fluid.hook_error(source))?;
         self.check_state()?;
         self.last_step = Some(ts);
         Ok(ts)
-    }
-
-    /// Rebuilds the neighbours and reorders the particles by cell.
-    fn rebuild_sorted(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
-        let start = Instant::now();
-        let sorted = self.bin_sort_and_build(coupling);
-        self.phases.neighbour_search += seconds_since(start);
-        sorted
-    }
-
-    fn bin_sort_and_build(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
-        // Bin, sort, then build the list once, on the sorted particles.
-        self.bin_neighbours()?;
-        let perm = self.neighbours.grid().sorting_permutation();
-        if !perm.is_identity() {
-            self.particles.permute(&perm);
-            if self.previous_accel.len() == perm.len() {
-                perm.apply(&mut self.previous_accel, &mut self.accel_scratch);
-            }
-            coupling.fluid_reordered(&perm);
-            self.bin_neighbours()?;
-        }
-        self.neighbours
-            .build_list(&self.particles.pos)
-            .map_err(|e| self.neighbour_error(e))
-    }
-
-    fn bin_neighbours(&mut self) -> Result<(), FluidError> {
-        self.neighbours
-            .bin(&self.particles.pos)
-            .map_err(|e| self.neighbour_error(e))
-    }
-
-    fn rebuild_neighbours(&mut self) -> Result<(), FluidError> {
-        let start = Instant::now();
-        let built = self.neighbours.rebuild(&self.particles.pos);
-        self.phases.neighbour_search += seconds_since(start);
-        built.map_err(|e| self.neighbour_error(e))
-    }
-
-    /// One evaluation of all rates at the current (stage) state and time `t`.
-    pub(crate) fn evaluate(
-        &mut self,
-        t: f64,
-        stage: usize,
-        coupling: &mut dyn Coupling,
-        ode_rates: &mut [f64],
-    ) -> Result<(), FluidError> {
-        // Stage 0 evaluates the positions `step` has just checked; before
-        // the others the stage update may have done the skin check and the
-        // equation of state already.
-        let prepared = self.prepared.take().filter(|_| stage > 0);
-        if stage > 0 {
-            let valid = match prepared {
-                Some(max_displacement) => self.neighbours.is_valid_after(max_displacement),
-                None => self.neighbours.is_valid(&self.particles.pos),
-            };
-            if !valid {
-                self.rebuild_neighbours()?;
-            }
-        }
-        let start = Instant::now();
-        if prepared.is_none() {
-            let origin = self.neighbours.bbox().min;
-            self.pressure
-                .update(&self.particles, &self.eos, &self.settings, origin);
-        }
-        evaluate_fluid_rates(
-            &self.settings,
-            &self.particles,
-            &self.pressure,
-            self.neighbours.list(),
-            self.neighbours.bbox(),
-            &mut self.rates,
-        );
-        self.phases.fluid_rates += seconds_since(start);
-        let start = Instant::now();
-        let view = Stage {
-            time: t,
-            index: stage,
-            particles: &self.particles,
-            pressure: &self.pressure.p,
-            grid: self.neighbours.grid(),
-            reference: self.neighbours.reference(),
-            bbox: self.neighbours.bbox(),
-            settings: &self.settings,
-            previous_accel: &self.previous_accel,
-        };
-        let result = coupling.stage_rates(&view, &mut self.rates, ode_rates);
-        self.phases.coupling += seconds_since(start);
-        // This evaluation's totals become the next one's `previous_accel` in
-        // the stage update that follows (`rk4.rs`), which reads them anyway:
-        // a separate copy was one more parallel region an evaluation
-        // (docs/perf-log/2026-12.md, step 11).
-        self.clock.evaluations += 1;
-        result.map_err(|source| self.hook_error(source))
     }
 
     /// The fluid after a complete step, as the post-step filters show it to
@@ -254,46 +120,47 @@ impl Solver {
     /// extrapolates its own from), the grid the last rebuild's.
     fn settled_view(&self) -> Stage<'_> {
         Stage {
-            time: self.clock.time,
+            time: self.fluid.clock.time,
             index: 0,
-            particles: &self.particles,
-            pressure: &self.pressure.p,
-            grid: self.neighbours.grid(),
-            reference: self.neighbours.reference(),
-            bbox: self.neighbours.bbox(),
-            settings: &self.settings,
+            particles: &self.fluid.particles,
+            pressure: &self.fluid.pressure.p,
+            grid: self.fluid.neighbours.grid(),
+            reference: self.fluid.neighbours.reference(),
+            bbox: self.fluid.neighbours.bbox(),
+            settings: &self.fluid.settings,
             previous_accel: &[],
         }
     }
 
     fn apply_shepard_filter(&mut self, coupling: &mut dyn Coupling) -> Result<(), FluidError> {
-        if !self.neighbours.is_valid(&self.particles.pos) {
-            self.rebuild_neighbours()?;
+        if !self.fluid.neighbours.is_valid(&self.fluid.particles.pos) {
+            self.fluid.rebuild_neighbours()?;
         }
         let start = Instant::now();
-        let hydrostatic = match self.settings.density_filter {
-            DensityFilter::HydrostaticShepard { .. } => Some(Hydrostatic::of(&self.settings)),
+        let hydrostatic = match self.fluid.settings.density_filter {
+            DensityFilter::HydrostaticShepard { .. } => Some(Hydrostatic::of(&self.fluid.settings)),
             _ => None,
         };
         let mut sums = std::mem::take(&mut self.shepard_scratch);
         shepard_sums(
-            self.settings.kernel,
-            self.settings.h(),
+            self.fluid.settings.kernel,
+            self.fluid.settings.h(),
             hydrostatic,
-            &self.particles,
-            self.neighbours.list(),
-            self.neighbours.bbox(),
+            &self.fluid.particles,
+            self.fluid.neighbours.list(),
+            self.fluid.neighbours.bbox(),
             &mut sums,
         );
         let view = self.settled_view();
         coupling.add_shepard_sums(&view, &mut sums);
-        self.particles
+        self.fluid
+            .particles
             .rho
             .par_iter_mut()
             .zip(sums.par_iter())
             .for_each(|(rho, sum)| *rho = sum.density());
         self.shepard_scratch = sums;
-        self.phases.filters += seconds_since(start);
+        self.fluid.phases.filters += seconds_since(start);
         Ok(())
     }
 
@@ -304,25 +171,26 @@ impl Solver {
         dt: f64,
         coupling: &mut dyn Coupling,
     ) -> Result<(), FluidError> {
-        if !self.neighbours.is_valid(&self.particles.pos) {
-            self.rebuild_neighbours()?;
+        if !self.fluid.neighbours.is_valid(&self.fluid.particles.pos) {
+            self.fluid.rebuild_neighbours()?;
         }
         let start = Instant::now();
-        let h = self.settings.h();
+        let h = self.fluid.settings.h();
         let mut grad_c = std::mem::take(&mut self.shift_scratch);
         concentration_gradient(
-            self.settings.kernel,
+            self.fluid.settings.kernel,
             h,
-            &self.particles,
-            self.neighbours.list(),
-            self.neighbours.bbox(),
+            &self.fluid.particles,
+            self.fluid.neighbours.list(),
+            self.fluid.neighbours.bbox(),
             &mut grad_c,
         );
         let view = self.settled_view();
         coupling.add_concentration_gradient(&view, &mut grad_c);
-        let d = shifting_diffusivity(a, h, dt, &self.particles);
-        let bbox = *self.neighbours.bbox();
-        self.particles
+        let d = shifting_diffusivity(a, h, dt, &self.fluid.particles);
+        let bbox = *self.fluid.neighbours.bbox();
+        self.fluid
+            .particles
             .pos
             .par_iter_mut()
             .zip(grad_c.par_iter())
@@ -337,7 +205,7 @@ impl Solver {
                 *p = bbox.wrap(*p + shift)
             });
         self.shift_scratch = grad_c;
-        self.phases.filters += seconds_since(start);
+        self.fluid.phases.filters += seconds_since(start);
         Ok(())
     }
 
@@ -347,8 +215,8 @@ impl Solver {
     /// The same pass counts the particles at the density floor into
     /// [`Solver::density_floor_hits`].
     fn check_state(&mut self) -> Result<(), FluidError> {
-        let p = &self.particles;
-        let bbox = *self.neighbours.bbox();
+        let p = &self.fluid.particles;
+        let bbox = *self.fluid.neighbours.bbox();
         let inside = |x: DVec2| {
             (bbox.periodic_x || (bbox.min.x..=bbox.max.x).contains(&x.x))
                 && (bbox.periodic_y || (bbox.min.y..=bbox.max.y).contains(&x.y))
@@ -361,7 +229,7 @@ impl Solver {
                 && inside(p.pos[i]))
         };
         // Without a floor, `floor` is −∞, which no good density equals.
-        let floor = self.settings.min_density();
+        let floor = self.fluid.settings.min_density();
         let (first_bad, hits) = (0..p.len())
             .into_par_iter()
             .map(|i| match is_bad(i) {
@@ -372,7 +240,12 @@ impl Solver {
         self.floor_hits += hits;
         let bad = (first_bad != usize::MAX).then_some(first_bad);
         let Some(i) = bad else { return Ok(()) };
-        let (step, time, id, position) = (self.clock.step, self.clock.time, p.id[i], p.pos[i]);
+        let (step, time, id, position) = (
+            self.fluid.clock.step,
+            self.fluid.clock.time,
+            p.id[i],
+            p.pos[i],
+        );
         let field = if !position.is_finite() {
             "non-finite position"
         } else if !p.vel[i].is_finite() {
@@ -398,65 +271,36 @@ impl Solver {
         })
     }
 
-    fn neighbour_error(&self, e: NeighbourError) -> FluidError {
-        let (step, time) = (self.clock.step, self.clock.time);
-        match e {
-            NeighbourError::OutsideBox {
-                index, position, ..
-            } => FluidError::LeftDomain {
-                step,
-                time,
-                id: self.particles.id[index],
-                position,
-            },
-            NeighbourError::NonFinite { index, position } => FluidError::NonFinite {
-                step,
-                time,
-                id: self.particles.id[index],
-                field: "non-finite position",
-                position,
-            },
-            other => FluidError::Neighbour(other),
-        }
-    }
-
-    fn hook_error(&self, source: crate::HookError) -> FluidError {
-        FluidError::Hook {
-            step: self.clock.step,
-            time: self.clock.time,
-            source,
-        }
-    }
-
     /// The fluid particles.
     pub fn particles(&self) -> &Particles {
-        &self.particles
+        &self.fluid.particles
     }
 
     /// Mutable access to the particles (for example to set an initial
     /// field); the neighbour lists are rebuilt at the next step.
     pub fn particles_mut(&mut self) -> &mut Particles {
-        self.neighbours.invalidate();
+        self.fluid.neighbours.invalidate();
         self.unwrapped = true;
-        &mut self.particles
+        &mut self.fluid.particles
     }
 
     /// The settings.
     pub fn settings(&self) -> &FluidSettings {
-        &self.settings
+        &self.fluid.settings
     }
 
     /// The equation of state in use.
     pub fn eos(&self) -> &Tait {
-        &self.eos
+        &self.fluid.eos
     }
 
     /// The pressure of every particle from its current density (Eq. 9).
     pub fn pressures(&self) -> Vec<f64> {
-        self.particles
+        self.fluid
+            .particles
             .rho
             .par_iter()
-            .map(|&rho| self.eos.pressure(rho))
+            .map(|&rho| self.fluid.eos.pressure(rho))
             .collect()
     }
 
@@ -464,25 +308,25 @@ impl Solver {
     /// with every coupling's share (empty before the first). The modified
     /// force law (Eq. 17) reads it at the next one, so a restart needs it.
     pub fn accelerations(&self) -> &[DVec2] {
-        &self.previous_accel
+        &self.fluid.previous_accel
     }
 
     /// Sets the last evaluation's accelerations, for a resumed run (one per
     /// fluid particle, or empty).
     pub fn set_accelerations(&mut self, accel: Vec<DVec2>) {
-        self.previous_accel = accel;
+        self.fluid.previous_accel = accel;
     }
 
     /// Time, steps and evaluations.
     pub fn clock(&self) -> Clock {
-        self.clock
+        self.fluid.clock
     }
 
     /// Forces a neighbour rebuild (and re-sort) at the next step. A run does
     /// this at every snapshot, so that a run resumed from that snapshot, which
     /// must rebuild, repeats the uninterrupted run bit for bit.
     pub fn invalidate_neighbours(&mut self) {
-        self.neighbours.invalidate();
+        self.fluid.neighbours.invalidate();
     }
 
     /// Whether the next step starts with a neighbour rebuild (and re-sort),
@@ -490,7 +334,7 @@ impl Solver {
     /// run saves so that its resumption repeats the uninterrupted run bit
     /// for bit. `false` when the positions are to be wrapped first.
     pub fn next_step_rebuilds_neighbours(&self) -> bool {
-        !self.unwrapped && !self.neighbours.is_valid(&self.particles.pos)
+        !self.unwrapped && !self.fluid.neighbours.is_valid(&self.fluid.particles.pos)
     }
 
     /// The positions the neighbour list was built at, when the next step
@@ -500,7 +344,7 @@ impl Solver {
     /// uninterrupted one bit for bit.
     pub fn kept_neighbour_reference(&self) -> Option<&[DVec2]> {
         (!self.next_step_rebuilds_neighbours() && !self.unwrapped)
-            .then(|| self.neighbours.reference())
+            .then(|| self.fluid.neighbours.reference())
     }
 
     /// Builds the neighbour list at `reference`, the positions
@@ -511,20 +355,21 @@ impl Solver {
     /// be rebuilt at the next step, when `reference` does not fit: a
     /// different count, or positions the skin no longer covers.
     pub fn restore_neighbours(&mut self, reference: &[DVec2]) -> Result<bool, FluidError> {
-        if reference.len() != self.particles.len() {
+        if reference.len() != self.fluid.particles.len() {
             return Ok(false);
         }
-        self.neighbours
+        self.fluid
+            .neighbours
             .rebuild(reference)
-            .map_err(|e| self.neighbour_error(e))?;
+            .map_err(|e| self.fluid.neighbour_error(e))?;
         // The particles were saved inside the box: nothing to wrap.
         self.unwrapped = false;
-        Ok(self.neighbours.is_valid(&self.particles.pos))
+        Ok(self.fluid.neighbours.is_valid(&self.fluid.particles.pos))
     }
 
     /// Sets the clock, for a resumed run.
     pub fn set_clock(&mut self, clock: Clock) {
-        self.clock = clock;
+        self.fluid.clock = clock;
     }
 
     /// The last step's time-step limits.
@@ -534,7 +379,7 @@ impl Solver {
 
     /// How many times the neighbour list was built.
     pub fn neighbour_builds(&self) -> u64 {
-        self.neighbours.builds()
+        self.fluid.neighbours.builds()
     }
 
     /// Particles at the density floor at the end of a step, summed over the
@@ -547,12 +392,12 @@ impl Solver {
     /// The pair loop the last rate evaluation ran (docs/performance.md,
     /// "Which pair loop runs"); none before the first step.
     pub fn pair_loop_plan(&self) -> Option<LoopPlan> {
-        self.rates.plan()
+        self.fluid.rates.plan()
     }
 
     /// Wall time by phase since the solver was made.
     pub fn phase_times(&self) -> PhaseTimes {
-        self.phases
+        self.fluid.phases
     }
 
     /// The fluid's cell grid, brought up to date with the current positions
@@ -560,15 +405,23 @@ impl Solver {
     /// queries such as gauges: `grid.for_each_within(&particles.pos, p, 2h, …)`
     /// then finds every fluid particle within `2h` of `p`.
     pub fn current_grid(&mut self) -> Result<&CellGrid, FluidError> {
-        if !self.neighbours.is_valid(&self.particles.pos) {
-            self.rebuild_neighbours()?;
+        if !self.fluid.neighbours.is_valid(&self.fluid.particles.pos) {
+            self.fluid.rebuild_neighbours()?;
         }
-        Ok(self.neighbours.grid())
+        Ok(self.fluid.neighbours.grid())
     }
 
     /// The search box.
     pub fn bbox(&self) -> &GridBox {
-        self.neighbours.bbox()
+        self.fluid.neighbours.bbox()
+    }
+}
+
+/// The integrator a case's settings name.
+fn integrator(kind: IntegratorKind) -> Box<dyn Integrator> {
+    match kind {
+        IntegratorKind::Rk4 => Box::new(Rk4::default()),
+        IntegratorKind::Symplectic => Box::new(Symplectic::default()),
     }
 }
 

@@ -19,63 +19,51 @@
 //! 2.5e-13 a step, 2.5e-7 over a million steps).
 
 use crate::FluidError;
+use crate::fluid_state::FluidState;
 use crate::hooks::Coupling;
+use crate::integrator::Integrator;
 use crate::phase_times::seconds_since;
-use crate::rk4::{StepBuffers, stage_arrays};
-use crate::solver::Solver;
-use crate::stage_update::{self, Sums};
+use crate::stage_pass::StepBuffers;
+use crate::stage_update::Sums;
 use crate::timestep::TimeStep;
-use rayon::prelude::*;
 use std::time::Instant;
 
-impl Solver {
+/// Symplectic position Verlet, two evaluations a step (module docs).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Symplectic {
+    buffers: StepBuffers,
+}
+
+impl Integrator for Symplectic {
     /// One symplectic step: the predictor from the rates at `t`, the
     /// corrector from those at `t + dt/2` (module docs). The step size
     /// comes from the limits evaluated on the first.
-    pub(crate) fn symplectic_step(
+    fn step(
         &mut self,
+        fluid: &mut FluidState,
         coupling: &mut dyn Coupling,
     ) -> Result<TimeStep, FluidError> {
-        let t = self.clock.time;
-        let mut b = self.start_step(coupling);
+        let t = fluid.clock.time;
+        let b = &mut self.buffers;
+        fluid.start_step(b, coupling);
 
-        if let Err(e) = self.evaluate(t, 0, coupling, &mut b.ode_rates) {
-            self.buffers = b;
-            return Err(e);
-        }
-        let ts = self.choose_time_step(coupling);
+        fluid.evaluate(t, 0, coupling, &mut b.ode_rates)?;
+        let ts = fluid.choose_time_step(coupling);
         let (dt, half) = (ts.dt, 0.5 * ts.dt);
         let start = Instant::now();
         // The predictor is RK4's stage update with the node dt/2, keeping
         // no running sums.
-        self.accumulate_and_advance(&mut b, 0.0, half, Sums::Skip);
+        fluid.advance_stage(b, 0.0, half, Sums::Skip);
         b.advance_ode(half);
         coupling.write_ode(t + half, &b.ode);
-        self.phases.stage_update += seconds_since(start);
+        fluid.phases.stage_update += seconds_since(start);
 
-        if let Err(e) = self.evaluate(t + half, 1, coupling, &mut b.ode_rates) {
-            self.buffers = b;
-            return Err(e);
-        }
+        fluid.evaluate(t + half, 1, coupling, &mut b.ode_rates)?;
         let start = Instant::now();
-        self.finish_symplectic(&mut b, dt);
+        fluid.finish_symplectic(b, dt);
         b.advance_ode(dt);
         coupling.write_ode(t + dt, &b.ode);
-        self.phases.stage_update += seconds_since(start);
-        self.buffers = b;
+        fluid.phases.stage_update += seconds_since(start);
         Ok(ts)
-    }
-
-    /// The corrector over every particle, from the midpoint rates; the
-    /// accelerations become `previous_accel`, as after an RK4 stage.
-    fn finish_symplectic(&mut self, b: &mut StepBuffers, dt: f64) {
-        let bbox = *self.neighbours.bbox();
-        let rho_min = self.settings.min_density();
-        let p = &mut self.particles;
-        let (state, start) = stage_arrays(&mut p.pos, &mut p.vel, &mut p.rho, b, &self.rates);
-        stage_update::chunks(state, start)
-            .for_each(|(s, k)| stage_update::finish_symplectic(&bbox, dt, rho_min, s, k));
-        std::mem::swap(&mut self.previous_accel, &mut self.rates.dvel);
-        self.prepared = None;
     }
 }
