@@ -60,12 +60,6 @@ pub fn integer_power_from<T: Copy + std::ops::MulAssign>(one: T, mut x: T, n: u3
     acc
 }
 
-/// [`artificial_pressure_factor`] in `f32`.
-#[inline]
-pub fn artificial_pressure_factor_f32(w_r: f32, inv_w_dx: f32, n: u32) -> f32 {
-    integer_power(w_r * inv_w_dx, n)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

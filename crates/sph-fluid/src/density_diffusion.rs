@@ -3,7 +3,8 @@
 //! that acts only on the density's departure from hydrostatics (Fourtakas et
 //! al. 2019), so a column at rest is left alone.
 
-use glam::{DVec2, Vec2};
+use glam::DVec2;
+use sph_kernels::Lane;
 
 /// The hydrostatic density difference `ρ^H_ji = ρ0 [(1 + ρ0 g·r_ji / B)^(1/γ) − 1]`
 /// between particle `j` and particle `i` (Fourtakas et al. 2019, Eq. 14), with
@@ -11,7 +12,21 @@ use glam::{DVec2, Vec2};
 /// pressure difference `p_j − p_i = ρ0 g·r_ji` of fluid at rest.
 #[inline]
 pub fn hydrostatic_density_difference(rho0: f64, b: f64, inv_gamma: f64, g_dot_r_ji: f64) -> f64 {
-    rho0 * ((1.0 + rho0 * g_dot_r_ji / b).powf(inv_gamma) - 1.0)
+    hydrostatic_density_difference_lanes(rho0, b, inv_gamma, g_dot_r_ji)
+}
+
+/// [`hydrostatic_density_difference`] (Fourtakas et al. 2019, Eq. 14) for
+/// one pair in `f64` or `f32`, or for several in SIMD lanes: the same
+/// operations in the same order.
+#[inline(always)]
+pub fn hydrostatic_density_difference_lanes<T: Lane>(
+    rho0: T,
+    b: T,
+    inv_gamma: T,
+    g_dot_r_ji: T,
+) -> T {
+    let one = rho0.splat(1.0);
+    rho0 * ((one + rho0 * g_dot_r_ji / b).powf(inv_gamma) - one)
 }
 
 /// One neighbour's δ-SPH term in `dρ_i/dt` (Molteni & Colagrossi 2009, Eq. 9):
@@ -28,32 +43,31 @@ pub fn density_diffusion_pair(
     grad_w: DVec2,
     volume_j: f64,
 ) -> f64 {
+    density_diffusion_pair_lanes(
+        delta_h_c0,
+        psi_ji,
+        (r_ij.x, r_ij.y),
+        r2_plus_eta2,
+        (grad_w.x, grad_w.y),
+        volume_j,
+    )
+}
+
+/// [`density_diffusion_pair`] (Molteni & Colagrossi 2009, Eq. 9) for one
+/// pair in `f64` or `f32`, or for several in SIMD lanes, with
+/// `r_ij = (rx, ry)` and `∇_i W_ij = (gx, gy)`: the same operations in the
+/// same order.
+#[inline(always)]
+pub fn density_diffusion_pair_lanes<T: Lane>(
+    delta_h_c0: T,
+    psi_ji: T,
+    (rx, ry): (T, T),
+    r2_plus_eta2: T,
+    (gx, gy): (T, T),
+    volume_j: T,
+) -> T {
     // r_ji · ∇_i W_ij = −r_ij · ∇_i W_ij ≥ 0.
-    -2.0 * delta_h_c0 * psi_ji * r_ij.dot(grad_w) / r2_plus_eta2 * volume_j
-}
-
-/// [`hydrostatic_density_difference`] in `f32`.
-#[inline]
-pub fn hydrostatic_density_difference_f32(
-    rho0: f32,
-    b: f32,
-    inv_gamma: f32,
-    g_dot_r_ji: f32,
-) -> f32 {
-    rho0 * ((1.0 + rho0 * g_dot_r_ji / b).powf(inv_gamma) - 1.0)
-}
-
-/// [`density_diffusion_pair`] in `f32`.
-#[inline]
-pub fn density_diffusion_pair_f32(
-    delta_h_c0: f32,
-    psi_ji: f32,
-    r_ij: Vec2,
-    r2_plus_eta2: f32,
-    grad_w: Vec2,
-    volume_j: f32,
-) -> f32 {
-    -2.0 * delta_h_c0 * psi_ji * r_ij.dot(grad_w) / r2_plus_eta2 * volume_j
+    delta_h_c0.splat(-2.0) * delta_h_c0 * psi_ji * (rx * gx + ry * gy) / r2_plus_eta2 * volume_j
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! The pressure part of the momentum equation, the paper's Eq. 4.
 
-use glam::{DVec2, Vec2};
+use glam::DVec2;
 use sph_kernels::Lane;
 
 /// One neighbour's pressure contribution to `du_i/dt` in Eq. 4:
@@ -22,7 +22,7 @@ pub fn pressure_pair(
     DVec2::new(x, y)
 }
 
-/// [`pressure_pair`] (Eq. 4) for one pair or for several in SIMD lanes,
+/// [`pressure_pair`] (Eq. 4) for one pair in `f64` or `f32`, or for several in SIMD lanes,
 /// with `∇_i W_ij = (gx, gy)`: the same operations in the same order.
 #[inline(always)]
 pub fn pressure_pair_lanes<T: Lane>(
@@ -35,16 +35,4 @@ pub fn pressure_pair_lanes<T: Lane>(
 ) -> (T, T) {
     let k = -m_j * (p_rho2_i + p_rho2_j + artificial);
     (gx * k, gy * k)
-}
-
-/// [`pressure_pair`] (Eq. 4) in `f32`.
-#[inline]
-pub fn pressure_pair_f32(
-    m_j: f32,
-    p_rho2_i: f32,
-    p_rho2_j: f32,
-    artificial: f32,
-    grad_w: Vec2,
-) -> Vec2 {
-    grad_w * (-m_j * (p_rho2_i + p_rho2_j + artificial))
 }

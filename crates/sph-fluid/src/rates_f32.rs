@@ -11,13 +11,15 @@
 // Lane loops index several arrays by the lane number `l`, as in `rates.rs`.
 #![allow(clippy::needless_range_loop)]
 
-use crate::artificial_pressure::artificial_pressure_factor_f32;
-use crate::continuity::continuity_pair_f32;
-use crate::density_diffusion::{density_diffusion_pair_f32, hydrostatic_density_difference_f32};
+use crate::artificial_pressure::artificial_pressure_factor_lanes;
+use crate::continuity::continuity_pair_lanes;
+use crate::density_diffusion::{
+    density_diffusion_pair_lanes, hydrostatic_density_difference_lanes,
+};
 use crate::lanes_f32::{LANES, Lanes32};
-use crate::momentum::pressure_pair_f32;
+use crate::momentum::pressure_pair_lanes;
 use crate::pair_data::{FluidRates, PairInput32};
-use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair32, ViscousTerm};
+use crate::viscosity::{ArtificialViscosity, LoShao, ViscousLanes, ViscousTerm};
 use crate::{FluidSettings, Viscosity};
 use glam::{DVec2, Vec2};
 use multiversion::multiversion;
@@ -214,49 +216,52 @@ fn rates_of_block<
                 }
                 let r2 = r_ij.length_squared();
                 let r = r2.sqrt();
-                let (w, dw) = kernel.value_and_derivative_f32(r);
+                // The terms are the generic ones (`pair_terms.rs`) at
+                // `T = f32`: the same formulas with their constants rounded.
+                let (w, dw) = kernel.value_and_derivative_lanes(r);
                 // One division for 1/r and 1/d, as in `LaneGeometry::new`.
-                let d = visc.denominator_f32(a.rho, b.rho[l], r2);
+                let d = visc.denominator_lanes(a.rho, b.rho[l], r2);
                 let inv_rd = 1.0 / (r.max(R_FLOOR) * d);
                 let f = if r > 0.0 { dw * (inv_rd * d) } else { 0.0 };
                 let grad_w = r_ij * f;
                 let inv_d = inv_rd * r;
                 let artificial = if c.artificial {
                     let n = if N > 0 { N } else { c.n };
-                    (a.r_art + b.r_art[l]) * artificial_pressure_factor_f32(w, c.inv_w_dx, n)
+                    (a.r_art + b.r_art[l]) * artificial_pressure_factor_lanes(w, c.inv_w_dx, n)
                 } else {
                     0.0
                 };
                 let u_ij = Vec2::new(a.vx - b.vx[l], a.vy - b.vy[l]);
                 let m_j = b.mass[l];
-                let acc = pressure_pair_f32(m_j, a.p_rho2, b.p_rho2[l], artificial, grad_w)
-                    + visc.pair_with_inverse_f32(
-                        &ViscousPair32 {
-                            m_j,
-                            rho_i: a.rho,
-                            rho_j: b.rho[l],
-                            r_ij,
-                            u_ij,
-                            grad_w,
-                        },
-                        inv_d,
-                    );
-                acc_x[l] += acc.x;
-                acc_y[l] += acc.y;
-                acc_rho[l] += continuity_pair_f32(m_j, u_ij, grad_w);
+                let (px, py) =
+                    pressure_pair_lanes(m_j, a.p_rho2, b.p_rho2[l], artificial, grad_w.x, grad_w.y);
+                let (visc_x, visc_y) = visc.pair_with_inverse_lanes(
+                    &ViscousLanes {
+                        m_j,
+                        rho_i: a.rho,
+                        rho_j: b.rho[l],
+                        r_ij: (r_ij.x, r_ij.y),
+                        u_ij: (u_ij.x, u_ij.y),
+                        grad_w: (grad_w.x, grad_w.y),
+                    },
+                    inv_d,
+                );
+                acc_x[l] += px + visc_x;
+                acc_y[l] += py + visc_y;
+                acc_rho[l] += continuity_pair_lanes(m_j, u_ij.x, u_ij.y, grad_w.x, grad_w.y);
                 if DELTA {
-                    let rho_h = hydrostatic_density_difference_f32(
+                    let rho_h = hydrostatic_density_difference_lanes(
                         c.rho0,
                         c.tait_b,
                         c.inv_gamma,
                         -c.gravity32.dot(r_ij),
                     );
-                    acc_rho[l] += density_diffusion_pair_f32(
+                    acc_rho[l] += density_diffusion_pair_lanes(
                         c.delta_h_c0,
                         b.rho[l] - a.rho - rho_h,
-                        r_ij,
+                        (r_ij.x, r_ij.y),
                         r2 + c.eta2,
-                        grad_w,
+                        (grad_w.x, grad_w.y),
                         m_j / b.rho[l],
                     );
                 }

@@ -1,6 +1,6 @@
 //! The viscous term of Eq. 4: Lo & Shao (Eq. 10), or Monaghan's artificial viscosity.
 
-use glam::{DVec2, Vec2};
+use glam::DVec2;
 use sph_kernels::Lane;
 
 /// What a viscous model needs to know about a pair `i, j`.
@@ -22,25 +22,8 @@ pub struct ViscousPair {
     pub grad_w: DVec2,
 }
 
-/// [`ViscousPair`] in `f32`, for the single-precision pair loop.
-#[derive(Debug, Clone, Copy)]
-pub struct ViscousPair32 {
-    /// Mass of `j`.
-    pub m_j: f32,
-    /// Density of `i`.
-    pub rho_i: f32,
-    /// Density of `j`.
-    pub rho_j: f32,
-    /// `r_ij = r_i − r_j`.
-    pub r_ij: Vec2,
-    /// `u_ij = u_i − u_j`.
-    pub u_ij: Vec2,
-    /// `∇_i W_ij`.
-    pub grad_w: Vec2,
-}
-
-/// [`ViscousPair`] for one pair or for several in SIMD lanes ([`Lane`]),
-/// component by component (without `r²`, which no law needs here).
+/// [`ViscousPair`] for one pair in `f64` or `f32`, or for several in SIMD
+/// lanes ([`Lane`]), component by component (without `r²`, which no law needs here).
 #[derive(Debug, Clone, Copy)]
 pub struct ViscousLanes<T> {
     /// Mass of `j`.
@@ -95,19 +78,14 @@ pub trait ViscousTerm: Copy + Send + Sync {
         DVec2::new(x, y)
     }
 
-    /// [`ViscousTerm::denominator`] for one pair or for several in SIMD
-    /// lanes: the same operations, so each lane has the scalar bits.
+    /// [`ViscousTerm::denominator`] for one pair (in `f64`, or in `f32`
+    /// for the single-precision loop) or for several in SIMD lanes: the
+    /// same operations, so each lane has the scalar bits.
     fn denominator_lanes<T: Lane>(&self, rho_i: T, rho_j: T, r2: T) -> T;
 
     /// [`ViscousTerm::pair_with_inverse`] for one pair or for several in
     /// SIMD lanes, as x and y.
     fn pair_with_inverse_lanes<T: Lane>(&self, pair: &ViscousLanes<T>, inv_d: T) -> (T, T);
-
-    /// [`ViscousTerm::denominator`] in `f32`.
-    fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32;
-
-    /// [`ViscousTerm::pair_with_inverse`] in `f32`.
-    fn pair_with_inverse_f32(&self, pair: &ViscousPair32, inv_denominator: f32) -> Vec2;
 
     /// `j`'s contribution to the viscous acceleration of `i`.
     #[inline]
@@ -162,20 +140,6 @@ impl ViscousTerm for LoShao {
         let coeff = self.coefficient_lanes(p.m_j, p.rho_i, p.rho_j, dot(p.r_ij, p.grad_w), inv_d);
         (p.u_ij.0 * coeff, p.u_ij.1 * coeff)
     }
-    #[inline]
-    fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32 {
-        let rho_sum = rho_i + rho_j;
-        rho_sum * rho_sum * (r2 + self.eta2 as f32)
-    }
-
-    /// Eq. 10 in `f32`.
-    #[inline]
-    fn pair_with_inverse_f32(&self, p: &ViscousPair32, inv_denominator: f32) -> Vec2 {
-        let nu = self.nu as f32;
-        let coeff =
-            p.m_j * 4.0 * (p.rho_i * nu + p.rho_j * nu) * p.r_ij.dot(p.grad_w) * inv_denominator;
-        p.u_ij * coeff
-    }
 }
 
 /// Monaghan's (1992) artificial viscosity:
@@ -222,19 +186,6 @@ impl ViscousTerm for ArtificialViscosity {
             ur.zero_unless_negative(p.grad_w.0 * k),
             ur.zero_unless_negative(p.grad_w.1 * k),
         )
-    }
-    #[inline]
-    fn denominator_f32(&self, rho_i: f32, rho_j: f32, r2: f32) -> f32 {
-        (r2 + self.eta2 as f32) * (0.5 * (rho_i + rho_j))
-    }
-
-    #[inline]
-    fn pair_with_inverse_f32(&self, p: &ViscousPair32, inv_denominator: f32) -> Vec2 {
-        let ur = p.u_ij.dot(p.r_ij);
-        let pi_ij = -((self.alpha * self.c0 * self.h) as f32) * ur * inv_denominator;
-        // A select rather than an early return, so the lane loop stays branch-free.
-        let pi_ij = if ur < 0.0 { pi_ij } else { 0.0 };
-        p.grad_w * (-p.m_j * pi_ij)
     }
 }
 

@@ -94,16 +94,4 @@ impl Kernel for CubicSpline {
         // `α_d / h` is one constant, as `α_d * inv_h * dw` groups it.
         (c(self.alpha_d) * w, c(self.alpha_d * self.inv_h) * dw)
     }
-
-    /// Eq. 6 as in [`Kernel::value_and_derivative`], in `f32`.
-    #[inline]
-    fn value_and_derivative_f32(&self, r: f32) -> (f32, f32) {
-        let q = r * self.inv_h as f32;
-        let t = (2.0 - q).max(0.0);
-        let s = (1.0 - q).max(0.0);
-        let w = 0.25 * t * t * t - s * s * s;
-        let dw = 3.0 * s * s - 0.75 * t * t;
-        let alpha = self.alpha_d as f32;
-        (alpha * w, (self.alpha_d * self.inv_h) as f32 * dw)
-    }
 }

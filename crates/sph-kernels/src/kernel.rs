@@ -48,19 +48,11 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug {
 
     /// [`Kernel::value_and_derivative`] for one distance or for several in
     /// SIMD lanes ([`Lane`]): the same operations in the same order, so
-    /// that each lane has the scalar result's bits.
+    /// that each lane has the scalar result's bits. With `T = f32` it is
+    /// the single-precision pair loop's kernel: the same formula with the
+    /// constants rounded to `f32`, also exactly zero from the support
+    /// radius on.
     fn value_and_derivative_lanes<T: Lane>(&self, r: T) -> (T, T);
-
-    /// [`Kernel::value_and_derivative`] in `f32`, for the fluid's
-    /// single-precision pair loop: the same formula with the constants
-    /// rounded to `f32`, and also exactly zero from the support radius on.
-    /// The default rounds the `f64` result; kernels override it so that the
-    /// loop stays in `f32` registers.
-    #[inline]
-    fn value_and_derivative_f32(&self, r: f32) -> (f32, f32) {
-        let (w, dw) = self.value_and_derivative(f64::from(r));
-        (w as f32, dw as f32)
-    }
 }
 
 /// The 2D kernels a case file can name.

@@ -1,16 +1,19 @@
 //! Arithmetic written once for one `f64`, for four in an AVX2 register and
-//! for eight in an AVX-512 one.
+//! for eight in an AVX-512 one, and for one `f32`.
 //!
 //! A formula generic over [`Lane`] compiles to the same operations, in the
 //! same order, for `f64` and for [`F64x8`]: so the vector form gives each
-//! lane exactly the bits of the scalar one. The fluid's pair loop uses
+//! lane exactly the bits of the scalar one. For `f32` it is the same
+//! formula with its constants rounded to `f32` ([`Lane::splat`]), which
+//! the fluid's single-precision pair loop runs lane by lane in arrays that
+//! LLVM vectorises. The fluid's pair loop uses
 //! [`F64x8`] in its AVX-512 build; written with arrays of eight `f64`,
 //! LLVM split parts of it back into scalar and two-lane code.
 
 use std::ops::{Add, Div, Mul, MulAssign, Neg, Sub};
 
-/// One `f64`, or several in SIMD lanes, with IEEE arithmetic lane by lane
-/// (no fused multiply-adds).
+/// One `f64` or `f32`, or several `f64` in SIMD lanes, with IEEE
+/// arithmetic lane by lane (no fused multiply-adds).
 pub trait Lane:
     Copy
     + Add<Output = Self>
@@ -21,7 +24,8 @@ pub trait Lane:
     + MulAssign
 {
     /// `x` in every lane, of the same kind as `self` (a method, so that a
-    /// vector value is made only from one that exists).
+    /// vector value is made only from one that exists); rounded to the
+    /// nearest `f32` for `f32`.
     fn splat(self, x: f64) -> Self;
 
     /// The larger of `self` and `floor`, and `floor` where `self` is NaN
@@ -36,6 +40,11 @@ pub trait Lane:
 
     /// `+0.0` where `self ≥ 0`, and `value` elsewhere (NaN included).
     fn zero_unless_negative(self, value: Self) -> Self;
+
+    /// `self` to the power `e`, lane by lane, as `f64::powf` (or
+    /// `f32::powf`) gives it: the vector types have no power instruction and
+    /// take each lane through the scalar one.
+    fn powf(self, e: Self) -> Self;
 }
 
 impl Lane for f64 {
@@ -62,6 +71,43 @@ impl Lane for f64 {
     #[inline(always)]
     fn zero_unless_negative(self, value: Self) -> Self {
         if self >= 0.0 { 0.0 } else { value }
+    }
+
+    #[inline(always)]
+    fn powf(self, e: Self) -> Self {
+        f64::powf(self, e)
+    }
+}
+
+impl Lane for f32 {
+    #[inline(always)]
+    fn splat(self, x: f64) -> Self {
+        x as f32
+    }
+
+    #[inline(always)]
+    fn max(self, floor: Self) -> Self {
+        f32::max(self, floor)
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
+
+    #[inline(always)]
+    fn positive_or_zero(self, value: Self) -> Self {
+        if self > 0.0 { value } else { 0.0 }
+    }
+
+    #[inline(always)]
+    fn zero_unless_negative(self, value: Self) -> Self {
+        if self >= 0.0 { 0.0 } else { value }
+    }
+
+    #[inline(always)]
+    fn powf(self, e: Self) -> Self {
+        f32::powf(self, e)
     }
 }
 
@@ -159,6 +205,18 @@ mod avx512 {
             }
         }
 
+        /// The lanes `x`, in order.
+        ///
+        /// # Safety
+        ///
+        /// The CPU must have AVX-512F.
+        #[inline(always)]
+        pub unsafe fn from_array(x: [f64; 8]) -> Self {
+            // SAFETY: the caller guarantees AVX-512F; `x` holds eight `f64`
+            // (an unaligned load).
+            Self(unsafe { _mm512_loadu_pd(x.as_ptr()) })
+        }
+
         /// The eight lanes in order.
         #[inline(always)]
         pub fn to_array(self) -> [f64; 8] {
@@ -252,6 +310,13 @@ mod avx512 {
                 Self(_mm512_maskz_mov_pd(keep, value.0))
             }
         }
+
+        #[inline(always)]
+        fn powf(self, e: Self) -> Self {
+            let (x, e) = (self.to_array(), e.to_array());
+            // SAFETY: `self` exists, so the CPU has AVX-512F.
+            unsafe { Self::from_array(std::array::from_fn(|l| x[l].powf(e[l]))) }
+        }
     }
 }
 
@@ -317,6 +382,7 @@ mod tests {
         check("div", va / vb, &|x, y| x / y);
         check("neg", -va, &|x, _| -x);
         check("sqrt", va.sqrt(), &|x, _| x.sqrt());
+        check("powf", va.powf(vb), &|x, y| x.powf(y));
         check("positive_or_zero", va.positive_or_zero(vb), &|x, y| {
             x.positive_or_zero(y)
         });

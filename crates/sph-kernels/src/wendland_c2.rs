@@ -84,16 +84,4 @@ impl Kernel for WendlandC2 {
             c(self.alpha_d * self.inv_h) * (c(-5.0) * q * t3),
         )
     }
-
-    /// The same branch-free form as [`Kernel::value_and_derivative`], in `f32`.
-    #[inline]
-    fn value_and_derivative_f32(&self, r: f32) -> (f32, f32) {
-        let q = r * self.inv_h as f32;
-        let t = (1.0 - 0.5 * q).max(0.0);
-        let t3 = t * t * t;
-        (
-            self.alpha_d as f32 * t3 * t * (2.0 * q + 1.0),
-            (self.alpha_d * self.inv_h) as f32 * (-5.0 * q * t3),
-        )
-    }
 }

@@ -53,7 +53,7 @@ impl<K: Kernel> Radial for K {
         self.value_and_derivative(r)
     }
     fn wdw32(&self, r: f32) -> (f32, f32) {
-        self.value_and_derivative_f32(r)
+        self.value_and_derivative_lanes(r)
     }
     fn support(&self) -> f64 {
         self.support_radius()

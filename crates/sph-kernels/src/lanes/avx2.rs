@@ -170,6 +170,13 @@ impl Lane for F64x4 {
             Self(_mm256_and_pd(keep, value.0))
         }
     }
+
+    #[inline(always)]
+    fn powf(self, e: Self) -> Self {
+        let (x, e) = (self.to_array(), e.to_array());
+        // SAFETY: `self` exists, so the CPU has AVX2.
+        unsafe { Self::from_array(std::array::from_fn(|l| x[l].powf(e[l]))) }
+    }
 }
 
 #[cfg(test)]
@@ -217,6 +224,7 @@ mod tests {
             check("div", va / vb, &|x, y| x / y);
             check("neg", -va, &|x, _| -x);
             check("sqrt", va.sqrt(), &|x, _| x.sqrt());
+            check("powf", va.powf(vb), &|x, y| x.powf(y));
             check("positive_or_zero", va.positive_or_zero(vb), &|x, y| {
                 x.positive_or_zero(y)
             });
