@@ -47,69 +47,46 @@ pub trait Lane:
     fn powf(self, e: Self) -> Self;
 }
 
-impl Lane for f64 {
-    #[inline(always)]
-    fn splat(self, x: f64) -> Self {
-        x
-    }
+/// [`Lane`] for a scalar float: one lane, the type's own operations
+/// (`splat` rounds to the type, which for `f64` is the value itself).
+macro_rules! scalar_lane {
+    ($t:ident) => {
+        impl Lane for $t {
+            #[inline(always)]
+            fn splat(self, x: f64) -> Self {
+                x as $t
+            }
 
-    #[inline(always)]
-    fn max(self, floor: Self) -> Self {
-        f64::max(self, floor)
-    }
+            #[inline(always)]
+            fn max(self, floor: Self) -> Self {
+                $t::max(self, floor)
+            }
 
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                $t::sqrt(self)
+            }
 
-    #[inline(always)]
-    fn positive_or_zero(self, value: Self) -> Self {
-        if self > 0.0 { value } else { 0.0 }
-    }
+            #[inline(always)]
+            fn positive_or_zero(self, value: Self) -> Self {
+                if self > 0.0 { value } else { 0.0 }
+            }
 
-    #[inline(always)]
-    fn zero_unless_negative(self, value: Self) -> Self {
-        if self >= 0.0 { 0.0 } else { value }
-    }
+            #[inline(always)]
+            fn zero_unless_negative(self, value: Self) -> Self {
+                if self >= 0.0 { 0.0 } else { value }
+            }
 
-    #[inline(always)]
-    fn powf(self, e: Self) -> Self {
-        f64::powf(self, e)
-    }
+            #[inline(always)]
+            fn powf(self, e: Self) -> Self {
+                $t::powf(self, e)
+            }
+        }
+    };
 }
 
-impl Lane for f32 {
-    #[inline(always)]
-    fn splat(self, x: f64) -> Self {
-        x as f32
-    }
-
-    #[inline(always)]
-    fn max(self, floor: Self) -> Self {
-        f32::max(self, floor)
-    }
-
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-
-    #[inline(always)]
-    fn positive_or_zero(self, value: Self) -> Self {
-        if self > 0.0 { value } else { 0.0 }
-    }
-
-    #[inline(always)]
-    fn zero_unless_negative(self, value: Self) -> Self {
-        if self >= 0.0 { 0.0 } else { value }
-    }
-
-    #[inline(always)]
-    fn powf(self, e: Self) -> Self {
-        f32::powf(self, e)
-    }
-}
+scalar_lane!(f64);
+scalar_lane!(f32);
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
