@@ -316,6 +316,88 @@ struct BodyFigures {
     pressures: Vec<(String, f64, f64, f64)>,
     /// The whole record of the motion, for the plot (see `motion_points`).
     motion: Vec<(f64, f64)>,
+    /// RAO and lag over the clean window (`clean_window`), where the record
+    /// has one.
+    clean: Option<CleanResponse>,
+}
+
+/// The response before the paddle returns the body's own reflection.
+struct CleanResponse {
+    /// The window, s.
+    window: (f64, f64),
+    rao: f64,
+    lag_deg: f64,
+}
+
+/// The *clean window* of a body's record, s: from the steady incident wave's
+/// arrival at the body, `x_b/c_g` after the paddle's ramp, to the arrival of
+/// the body's own reflection re-reflected by the paddle, `3 x_b/c_g` (`x_b`
+/// the body's centre from the paddle, `c_g` linear theory's group velocity).
+/// The paddle does not absorb (docs/waves.md), so in this window alone the
+/// body sees the empty flume's wave. `None` without a paddle, or where the
+/// window (cut at the record's end) is shorter than 1.5 periods, too short
+/// for a first-harmonic fit that separates the mean.
+pub(crate) fn clean_window(case: &Case, x_body: f64, wave: &LinearWave) -> Option<(f64, f64)> {
+    let paddle = case.paddle.as_ref()?;
+    let period = TAU / wave.omega;
+    let x_b = x_body - paddle.x;
+    let from = x_b / wave.group_velocity + paddle.ramp_periods * period;
+    let to = (3.0 * x_b / wave.group_velocity).min(case.time.end);
+    (to - from >= 1.5 * period).then_some((from, to))
+}
+
+/// The motion's RAO (roll over `k a_I`, heave over `a_I`) and its lag
+/// behind the incident crest (deg) over `r`'s window, against the empty
+/// flume's wave at the body, `incident` = (height, phase) over the same
+/// window.
+fn rao_and_lag(
+    f: &WaveBody,
+    t: &[f64],
+    motion: &[f64],
+    r: &WaveReport,
+    incident: (f64, f64),
+) -> Option<(f64, f64)> {
+    let (amp, phase, _, _) = harmonic(t, motion, r)?;
+    let a_i = 0.5 * incident.0;
+    let k = TAU / r.theory_wavelength;
+    let rao = if f.roll { amp / (k * a_i) } else { amp / a_i };
+    // η = R cos(ωt − φ): a larger φ is later.
+    Some((rao, wrap_deg((phase - incident.1).to_degrees())))
+}
+
+/// The body column of the motion the suite reports: roll angle or heave.
+fn motion_column(f: &WaveBody) -> String {
+    if f.roll {
+        format!("{}.angle", f.body)
+    } else {
+        format!("{}.y", f.body)
+    }
+}
+
+/// The body run in `dir` over the clean `window`, against the empty flume's
+/// wave at the body over the same window.
+fn clean_response(
+    f: &WaveBody,
+    dir: &Path,
+    window: WaveOptions,
+    incident: (f64, f64),
+) -> Result<CleanResponse> {
+    let r = analyse(dir, window)?;
+    let (h, rows) = read_csv(&dir.join("probes.csv"))?;
+    let name = motion_column(f);
+    let (rao, lag_deg) = rao_and_lag(
+        f,
+        &column(&h, &rows, "t")?,
+        &column(&h, &rows, &name)?,
+        &r,
+        incident,
+    )
+    .with_context(|| format!("{}: too few samples of {name}", dir.display()))?;
+    Ok(CleanResponse {
+        window: r.window,
+        rao,
+        lag_deg,
+    })
 }
 
 /// The first-harmonic amplitude and phase `atan2(B, A)` of the record `s`
@@ -367,7 +449,6 @@ fn body_figures(
     incident_at_body: (f64, f64),
 ) -> Result<BodyFigures> {
     let r = analyse(dir, window)?;
-    let k = TAU / r.theory_wavelength;
     let up = r
         .pairs
         .iter()
@@ -385,17 +466,10 @@ fn body_figures(
     let fit = |s: &[f64], name: &str| {
         harmonic(&t, s, &r).with_context(|| format!("{}: too few samples of {name}", dir.display()))
     };
-    let motion_column = if f.roll {
-        format!("{}.angle", f.body)
-    } else {
-        format!("{}.y", f.body)
-    };
-    let motion = column(&h, &rows, &motion_column)?;
-    let (amp, phase, _, _) = fit(&motion, &motion_column)?;
-    let a_i = 0.5 * incident_at_body.0;
-    let rao = if f.roll { amp / (k * a_i) } else { amp / a_i };
-    // η = R cos(ωt − φ): a larger φ is later.
-    let lag_deg = wrap_deg((phase - incident_at_body.1).to_degrees());
+    let name = motion_column(f);
+    let motion = column(&h, &rows, &name)?;
+    let (rao, lag_deg) = rao_and_lag(f, &t, &motion, &r, incident_at_body)
+        .with_context(|| format!("{}: too few samples of {name}", dir.display()))?;
     let mut pressures = Vec::new();
     for p in &case.probes {
         if let Probe::Pressure { name, .. } = p {
@@ -411,6 +485,7 @@ fn body_figures(
         transmission,
         pressures,
         motion: motion_points(&t, &motion, f.roll),
+        clean: None,
     })
 }
 
@@ -426,7 +501,11 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
          body*: the run without it, at the body's centre. *RAO*: roll amplitude over the incident \
          wave slope k a_I, or heave amplitude over a_I, with a_I from the run without the body. \
          *Lag*: the motion's phase behind the incident crest at the body's centre (roll positive \
-         anticlockwise, heave positive up). *K_r*, *H_I*: Goda–Suzuki on the two upstream gauges. \
+         anticlockwise, heave positive up). *Clean window*: the same two fitted from the \
+         steady incident wave's arrival at the body (x_b/c_g after the ramp) to that of the \
+         body's own reflection, re-reflected by the paddle, which does not absorb \
+         (3 x_b/c_g): the only stretch of the record in which the body answers the empty \
+         flume's wave alone. *K_r*, *H_I*: Goda–Suzuki on the two upstream gauges. \
          *K_t*: the downstream gauge's height over H_I. Pressures: the hull gauges' mean, \
          first-harmonic amplitude and peak over the window. The experiments (Jung 2004, Tolba \
          1998) are not available to us, so the paper's errors against them are quoted beside \
@@ -477,10 +556,23 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             let (dir, _) = runner.run(&format!("{}-empty-uncalibrated-{dx}", f.case), &plain)?;
             Some(gauge(&analyse(&dir, window)?, "eta_body")?.height)
         };
-        let (dir, _) = runner.run(&format!("{}-empty-{dx}", f.case), &empty)?;
-        let r = analyse(&dir, window)?;
+        let (empty_dir, _) = runner.run(&format!("{}-empty-{dx}", f.case), &empty)?;
+        let r = analyse(&empty_dir, window)?;
         let at_body = gauge(&r, "eta_body")?;
         let incident_at_body = (at_body.height, at_body.phase);
+        let clean = match clean_window(&base, x_body(&base)?, &wave) {
+            Some(w) => {
+                let clean = WaveOptions {
+                    from: Some(w.0),
+                    to: Some(w.1),
+                    ..WaveOptions::default()
+                };
+                let r = analyse(&empty_dir, clean)?;
+                let at_body = gauge(&r, "eta_body")?;
+                Some((clean, (at_body.height, at_body.phase)))
+            }
+            None => None,
+        };
 
         let mut figures = Vec::new();
         let mut series = Vec::new();
@@ -499,7 +591,10 @@ pub fn suite(runner: &Runner, tier: Tier) -> Result<Section> {
             let Some((dir, _)) = runner.run_or_record(&label, &case, &mut checks)? else {
                 continue;
             };
-            let fig = body_figures(f, &case, &dir, window, incident_at_body)?;
+            let mut fig = body_figures(f, &case, &dir, window, incident_at_body)?;
+            if let Some((w, incident)) = clean {
+                fig.clean = Some(clean_response(f, &dir, w, incident)?);
+            }
             series.push(Series::line(law, fig.motion.clone()));
             checks.push(Check::at_most(
                 format!("{} ({law}): K_r² + K_t²", f.case),
@@ -605,6 +700,17 @@ fn section_table(
     rows.push(row("lag behind the incident crest (deg)", &|g| {
         format!("{:.0}", g.lag_deg)
     }));
+    if let Some(w) = figures.iter().find_map(|(_, g)| g.clean.as_ref()) {
+        let when = format!("{:.2}–{:.2} s", w.window.0, w.window.1);
+        rows.push(row(&format!("{motion}, clean window {when}"), &|g| {
+            g.clean.as_ref().map_or("–".into(), |c| fmt(c.rao))
+        }));
+        rows.push(row(&format!("lag, clean window {when} (deg)"), &|g| {
+            g.clean
+                .as_ref()
+                .map_or("–".into(), |c| format!("{:.0}", c.lag_deg))
+        }));
+    }
     rows.push(row("H_I upstream (mm)", &|g| fmt(1e3 * g.incident)));
     rows.push(row("K_r", &|g| fmt(g.reflection)));
     rows.push(row("K_t", &|g| fmt(g.transmission)));
@@ -804,6 +910,69 @@ mod tests {
         assert_relative_eq!(*mean, 250.0, max_relative = 1e-9);
         assert_relative_eq!(*amp, 40.0, max_relative = 1e-6);
         assert_relative_eq!(*peak, 290.0, max_relative = 1e-3);
+    }
+
+    #[test]
+    fn the_clean_window_fits_the_response_before_the_paddle_returns_the_reflection() {
+        // The barge rolls θ₁ cos(ωt − φ₁) until the re-reflected wave
+        // arrives, then θ₂ cos(ωt − φ₂); the empty flume's wave at the body
+        // is a_I cos(ωt − ψ) throughout.
+        let f = &BODIES[0];
+        let case = load(f.case);
+        let (wave, _) = wave_of(&case).unwrap();
+        let (k, omega) = (wave.k, wave.omega);
+        let period = TAU / omega;
+        let x_c = centre(&case, f.body).unwrap().x;
+        let (from, to) = clean_window(&case, x_c, &wave).unwrap();
+        let x_b = x_c - case.paddle.as_ref().unwrap().x;
+        assert_relative_eq!(from, x_b / wave.group_velocity + 2.0 * period);
+        assert_relative_eq!(to, 3.0 * x_b / wave.group_velocity);
+        // Every gauge of the empty flume, eta_body among them, reads the
+        // incident wave a_I cos(kx − ωt): at the body, phase ψ = k x_c.
+        let empty = without_body(case.clone(), f.body).unwrap();
+        let gauges: Vec<f64> = empty.surface_gauges().map(|g| g.x).collect();
+        let names: Vec<String> = empty.surface_gauges().map(|g| g.name.clone()).collect();
+        let (a_i, psi) = (0.03, k * x_c);
+        let ((theta1, phi1), (theta2, phi2)) = ((0.04, 1.2), (0.02, 2.0));
+        let tmp = tempfile::tempdir().unwrap();
+        let text = ron::ser::to_string_pretty(&empty, ron::ser::PrettyConfig::default()).unwrap();
+        std::fs::write(tmp.path().join("case.ron"), text).unwrap();
+        let mut csv = format!("t,{},barge.angle\n", names.join(","));
+        for n in 0..=1500 {
+            let t = n as f64 * 0.01;
+            let (theta, phi) = if t < to {
+                (theta1, phi1)
+            } else {
+                (theta2, phi2)
+            };
+            csv += &format!("{t}");
+            for x in &gauges {
+                csv += &format!(",{}", a_i * (k * x - omega * t).cos());
+            }
+            csv += &format!(",{}\n", theta * (omega * t - phi).cos());
+        }
+        std::fs::write(tmp.path().join("probes.csv"), csv).unwrap();
+        let w = WaveOptions {
+            from: Some(from),
+            to: Some(to),
+            ..WaveOptions::default()
+        };
+        let at_body = gauge(&analyse(tmp.path(), w).unwrap(), "eta_body")
+            .map(|g| (g.height, g.phase))
+            .unwrap();
+        let c = clean_response(f, tmp.path(), w, at_body).unwrap();
+        assert_eq!(c.window, (from, to));
+        // The samples are exact: only rounding separates the fit from θ₁, φ₁.
+        assert_relative_eq!(c.rao, theta1 / (k * a_i), max_relative = 1e-6);
+        assert_relative_eq!(
+            c.lag_deg,
+            wrap_deg((phi1 - psi).to_degrees()),
+            epsilon = 1e-4
+        );
+        // A window shorter than 1.5 periods is none.
+        let mut short = case.clone();
+        short.time.end = from + period;
+        assert!(clean_window(&short, x_c, &wave).is_none());
     }
 
     #[test]
