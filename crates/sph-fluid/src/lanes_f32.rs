@@ -1,6 +1,7 @@
 //! Neighbours of the single-precision pair loop taken eight at a time, one
 //! `f32` array per field: the gather of `rates_f32.rs`.
 
+use crate::fluid_pair::PairParticle;
 use crate::neighbour_lanes::lane_inputs;
 use crate::pair_data::PairInput32;
 
@@ -23,6 +24,21 @@ pub(crate) struct Lanes32 {
 }
 
 impl Lanes32 {
+    /// Lane `l`'s neighbour.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize) -> PairParticle<f32> {
+        PairParticle {
+            x: self.x[l],
+            y: self.y[l],
+            vx: self.vx[l],
+            vy: self.vy[l],
+            rho: self.rho[l],
+            mass: self.mass[l],
+            p_rho2: self.p_rho2[l],
+            r_art: self.r_art[l],
+        }
+    }
+
     /// Gathers the neighbours `chunk` (at most [`LANES`] indices into
     /// `packed`) field by field, lane by lane.
     #[inline(always)]

@@ -6,6 +6,7 @@
 //! |---|---|
 //! | continuity, Eq. 3 | [`continuity::continuity_pair`] |
 //! | momentum, Eq. 4 | [`momentum::pressure_pair`] |
+//! | one pair's Eq. 3 and Eq. 4, and δ-SPH, assembled once for every loop | [`fluid_pair::fluid_pair`] |
 //! | artificial pressure (Monaghan 2000) | [`artificial_pressure`] |
 //! | Tait equation of state, Eq. 9 | [`Tait`] |
 //! | Lo & Shao viscosity, Eq. 10 | [`viscosity::LoShao`] |
@@ -22,6 +23,7 @@ pub mod continuity;
 pub mod density_diffusion;
 mod eos;
 mod error;
+pub mod fluid_pair;
 mod fluid_state;
 mod hooks;
 mod integrator;
@@ -31,7 +33,6 @@ pub mod momentum;
 mod neighbour_lanes;
 mod neighbours;
 mod pair_data;
-mod pair_terms;
 mod particles;
 mod phase_times;
 mod prepare;

@@ -5,11 +5,11 @@
 // the vectoriser reads best, and clearer than zipping six iterators.
 #![allow(clippy::needless_range_loop)]
 
+use crate::fluid_pair::{PairGeometry, PairParticle};
 use crate::pair_data::PairInput;
-use crate::viscosity::ViscousTerm;
 #[cfg(target_arch = "x86_64")]
 use sph_kernels::F64x8;
-use sph_kernels::{GridBox, Kernel, Lane};
+use sph_kernels::{GridBox, Kernel};
 
 /// How many neighbours the pair loop evaluates together: eight `f64` fill
 /// an AVX-512 register or two AVX2 ones.
@@ -37,6 +37,21 @@ pub struct NeighbourLanes {
 }
 
 impl NeighbourLanes {
+    /// Lane `l`'s neighbour.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize) -> PairParticle<f64> {
+        PairParticle {
+            x: self.x[l],
+            y: self.y[l],
+            vx: self.vx[l],
+            vy: self.vy[l],
+            rho: self.rho[l],
+            mass: self.mass[l],
+            p_rho2: self.p_rho2[l],
+            r_art: self.r_art[l],
+        }
+    }
+
     /// Gathers the neighbours `chunk` (at most [`LANES`] indices into
     /// `packed`). Lanes past the chunk's end hold particle `own` itself: a
     /// self-pair has `r = 0` and `u_ij = 0`, so it adds exactly nothing.
@@ -172,28 +187,32 @@ pub struct LaneGeometry {
     pub gx: [f64; LANES],
     /// `∇_i W_ij`, y.
     pub gy: [f64; LANES],
-    /// `1/d_ij` of the caller's denominator `d_ij` (see [`LaneGeometry::new`]),
+    /// `1/d_ij` of the caller's denominator `d_ij` (see [`PairGeometry::new`]),
     /// 0 for a pair at `r = 0`.
     pub inv_d: [f64; LANES],
 }
 
-/// Below this separation a pair counts as `r = 0` in the shared division:
-/// far below any particle spacing, and far enough above the smallest `f64`
-/// that `r d` cannot underflow.
-const R_FLOOR: f64 = 1e-150;
-
 impl LaneGeometry {
+    /// Lane `l`'s pair.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize) -> PairGeometry<f64> {
+        PairGeometry {
+            r2: self.r2[l],
+            w: self.w[l],
+            gx: self.gx[l],
+            gy: self.gy[l],
+            inv_d: self.inv_d[l],
+        }
+    }
+
     /// Separations, kernel values and gradients of `pos` against `b`'s
     /// lanes, both wrapped into `bbox`, and the inverse of the caller's
     /// positive denominator `denominator(lane, r²)`. Every loop here has the
     /// same control flow in every lane, so each compiles to vector
     /// instructions.
     ///
-    /// The gradient needs `1/r` and the caller `1/d`; both come from one
-    /// division, `1/(r d)`, multiplied back by `d` and by `r` (the pair loop
-    /// is bound by its divisions). At `r = 0`, a self-pair, the gradient and
-    /// `1/d` are 0; every pair term that uses `1/d` there also has a factor
-    /// `r_ij · ∇W = 0`, so this changes none of them.
+    /// Each lane is [`PairGeometry::new`], with its one division for `1/r`
+    /// and `1/d`.
     ///
     /// `PERIODIC` must be [`GridBox::is_periodic`] of `bbox`. As a
     /// constant it keeps the minimum-image code out of the loops of boxes
@@ -242,78 +261,6 @@ impl LaneGeometry {
             g.inv_d[l] = p.inv_d;
         }
         g
-    }
-}
-
-/// The kernel geometry of one pair, or of several in SIMD lanes
-/// ([`Lane`]): the same operations in the same order either way.
-#[derive(Debug, Clone, Copy)]
-pub struct PairGeometry<T> {
-    /// `|r_ij|²`.
-    pub r2: T,
-    /// `W(r_ij)`.
-    pub w: T,
-    /// `∇_i W_ij`, x.
-    pub gx: T,
-    /// `∇_i W_ij`, y.
-    pub gy: T,
-    /// `1/d_ij` of the denominator `d_ij`, 0 for a pair at `r = 0`.
-    pub inv_d: T,
-}
-
-impl<T: Lane> PairGeometry<T> {
-    /// The geometry of the separation `(rx, ry)`, with the kernel's
-    /// `(W, dW/dr)` and the caller's positive denominator `d(r²)`; see
-    /// [`LaneGeometry::new`] for the one division that gives `1/r` and
-    /// `1/d`.
-    #[inline(always)]
-    pub fn new(rx: T, ry: T, kernel: impl Fn(T) -> (T, T), denominator: impl Fn(T) -> T) -> Self {
-        let r2 = rx * rx + ry * ry;
-        let r = r2.sqrt();
-        Self::from_parts(rx, ry, r2, r, kernel(r), denominator(r2))
-    }
-
-    /// [`PairGeometry::new`] with `kernel`'s `(W, dW/dr)` and `visc`'s
-    /// denominator for the densities `rho_i` and `rho_j`, called directly:
-    /// no closures, which, where the caller is inlined more than once in a
-    /// function compiled for a wider instruction set, can stay functions of
-    /// their own compiled without it (docs/perf-log/2026-12.md, step 20).
-    #[inline(always)]
-    pub fn of_pair<K: Kernel, V: ViscousTerm>(
-        rx: T,
-        ry: T,
-        kernel: &K,
-        visc: &V,
-        rho_i: T,
-        rho_j: T,
-    ) -> Self {
-        let r2 = rx * rx + ry * ry;
-        let r = r2.sqrt();
-        let kernel_terms = kernel.value_and_derivative_lanes(r);
-        Self::from_parts(
-            rx,
-            ry,
-            r2,
-            r,
-            kernel_terms,
-            visc.denominator_lanes(rho_i, rho_j, r2),
-        )
-    }
-
-    /// The rest of [`PairGeometry::new`] from `r² `, `r`, `(W, dW/dr)` and
-    /// the denominator `d`.
-    #[inline(always)]
-    fn from_parts(rx: T, ry: T, r2: T, r: T, (w, dw): (T, T), d: T) -> Self {
-        let inv_rd = r.splat(1.0) / (r.max(r.splat(R_FLOOR)) * d);
-        // ∇W = r_ij (dW/dr)/r, zero for a self-pair.
-        let f = r.positive_or_zero(dw * (inv_rd * d));
-        Self {
-            r2,
-            w,
-            gx: rx * f,
-            gy: ry * f,
-            inv_d: inv_rd * r,
-        }
     }
 }
 

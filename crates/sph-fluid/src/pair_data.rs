@@ -4,11 +4,12 @@
 //! the loops; the loops and the integrator take their types from here.
 
 use crate::artificial_pressure::artificial_pressure_coefficient;
+use crate::fluid_pair::{ArtificialTerm, DiffusionTerm, PairParticle};
 use crate::loop_plan::{Blocks, LoopPlan};
 use crate::{FluidSettings, PairPrecision, Particles, Tait};
 use glam::DVec2;
 use rayon::prelude::*;
-use sph_kernels::{GridBox, Kernel, NeighbourList};
+use sph_kernels::{GridBox, Kernel, Lane, NeighbourList};
 
 /// `du/dt` and `dρ/dt` for every fluid particle (`dr/dt` is the velocity).
 #[derive(Debug, Clone, Default)]
@@ -174,6 +175,32 @@ pub(crate) struct PairConstants {
     pub(crate) eta2: f64,
 }
 
+impl PairConstants {
+    /// The artificial pressure's constants, with the exponent `N` where it
+    /// is known at compile time (0: `n`).
+    #[inline(always)]
+    pub(crate) fn artificial_term<const N: u32>(&self) -> ArtificialTerm<f64> {
+        ArtificialTerm {
+            on: self.artificial,
+            inv_w_dx: self.inv_w_dx,
+            n: if N > 0 { N } else { self.n.unsigned_abs() },
+        }
+    }
+
+    /// The δ-SPH term's constants, `None` when it is off.
+    #[inline(always)]
+    pub(crate) fn diffusion_term(&self) -> Option<DiffusionTerm<f64>> {
+        (self.delta_h_c0 > 0.0).then_some(DiffusionTerm {
+            delta_h_c0: self.delta_h_c0,
+            rho0: self.rho0,
+            tait_b: self.tait_b,
+            inv_gamma: self.inv_gamma,
+            gravity: (self.gravity.x, self.gravity.y),
+            eta2: self.eta2,
+        })
+    }
+}
+
 /// [`PairInput`] rounded to `f32`, with the position relative to the
 /// domain's lower corner: 32 bytes, one AVX2 register.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -238,5 +265,39 @@ pub(crate) fn pair_constants<K: Kernel>(settings: &FluidSettings, kernel: &K) ->
         tait_b: settings.tait_b(),
         inv_gamma: 1.0 / settings.gamma,
         eta2: 0.01 * h * h,
+    }
+}
+
+impl<T: Lane> PairParticle<T> {
+    /// `p` in every lane of `like`'s kind (a method call, not a closure,
+    /// so that it inlines into a clone for a wider instruction set).
+    #[inline(always)]
+    pub(crate) fn splat(like: T, p: &PairInput) -> Self {
+        Self {
+            x: like.splat(p.pos.x),
+            y: like.splat(p.pos.y),
+            vx: like.splat(p.vel.x),
+            vy: like.splat(p.vel.y),
+            rho: like.splat(p.rho),
+            mass: like.splat(p.mass),
+            p_rho2: like.splat(p.p_rho2),
+            r_art: like.splat(p.r_art),
+        }
+    }
+}
+
+impl From<&PairInput32> for PairParticle<f32> {
+    #[inline(always)]
+    fn from(p: &PairInput32) -> Self {
+        Self {
+            x: p.x,
+            y: p.y,
+            vx: p.vx,
+            vy: p.vy,
+            rho: p.rho,
+            mass: p.mass,
+            p_rho2: p.p_rho2,
+            r_art: p.r_art,
+        }
     }
 }

@@ -6,11 +6,8 @@
 // the vectoriser reads best, and clearer than zipping six iterators.
 #![allow(clippy::needless_range_loop)]
 
-use crate::artificial_pressure::artificial_pressure_factor;
-use crate::continuity::continuity_pair;
-use crate::density_diffusion::{density_diffusion_pair, hydrostatic_density_difference};
+use crate::fluid_pair::{PairParticle, fluid_pair};
 use crate::loop_plan::LoopPlan;
-use crate::momentum::pressure_pair;
 use crate::neighbour_lanes::{LANES, LaneGeometry, NeighbourLanes};
 use crate::pair_data::{FluidRates, PairConstants, PairInputs, PressureFields, pair_constants};
 #[cfg(target_arch = "x86_64")]
@@ -19,7 +16,7 @@ use crate::rates_avx2::rates_of_block_avx2;
 use crate::rates_avx512::rates_of_block_avx512;
 use crate::rates_f32::evaluate_fluid_rates_f32;
 use crate::rates_pair_once::pair_once_loop;
-use crate::viscosity::{ArtificialViscosity, LoShao, ViscousPair, ViscousTerm};
+use crate::viscosity::{ArtificialViscosity, LoShao, ViscousTerm};
 use crate::{FluidSettings, PairPrecision, Particles, Viscosity};
 use glam::DVec2;
 use multiversion::multiversion;
@@ -200,9 +197,12 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>
     let PairInputs {
         packed, list, bbox, ..
     } = inputs;
+    let art = c.artificial_term::<N>();
+    let diffusion = c.diffusion_term();
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
         let a = &packed[i];
+        let own = PairParticle::splat(0.0, a);
         let mut acc_x = [0.0; LANES];
         let mut acc_y = [0.0; LANES];
         let mut acc_rho = [0.0; LANES];
@@ -220,55 +220,19 @@ fn rates_of_block<K: Kernel, V: ViscousTerm, const N: u32, const PERIODIC: bool>
             let g = LaneGeometry::new::<K, PERIODIC>(&kernel, bbox, a.pos, &b, |l, r2| {
                 visc.denominator(a.rho, b.rho[l], r2)
             });
-            let mut artificial = [0.0; LANES];
-            if c.artificial {
-                let n = if N > 0 { N as i32 } else { c.n };
-                for l in 0..LANES {
-                    artificial[l] =
-                        (a.r_art + b.r_art[l]) * artificial_pressure_factor(g.w[l], c.inv_w_dx, n);
-                }
-            }
             for l in 0..LANES {
-                let r_ij = DVec2::new(g.rx[l], g.ry[l]);
-                let grad_w = DVec2::new(g.gx[l], g.gy[l]);
-                let u_ij = DVec2::new(a.vel.x - b.vx[l], a.vel.y - b.vy[l]);
-                let m_j = b.mass[l];
-                let acc = pressure_pair(m_j, a.p_rho2, b.p_rho2[l], artificial[l], grad_w)
-                    + visc.pair_with_inverse(
-                        &ViscousPair {
-                            m_j,
-                            rho_i: a.rho,
-                            rho_j: b.rho[l],
-                            r_ij,
-                            r2: g.r2[l],
-                            u_ij,
-                            grad_w,
-                        },
-                        g.inv_d[l],
-                    );
-                acc_x[l] += acc.x;
-                acc_y[l] += acc.y;
-                acc_rho[l] += continuity_pair(m_j, u_ij, grad_w);
-            }
-            if c.delta_h_c0 > 0.0 {
-                for l in 0..LANES {
-                    let r_ij = DVec2::new(g.rx[l], g.ry[l]);
-                    let rho_h = hydrostatic_density_difference(
-                        c.rho0,
-                        c.tait_b,
-                        c.inv_gamma,
-                        -c.gravity.dot(r_ij),
-                    );
-                    let psi_ji = b.rho[l] - a.rho - rho_h;
-                    acc_rho[l] += density_diffusion_pair(
-                        c.delta_h_c0,
-                        psi_ji,
-                        r_ij,
-                        g.r2[l] + c.eta2,
-                        DVec2::new(g.gx[l], g.gy[l]),
-                        b.mass[l] / b.rho[l],
-                    );
-                }
+                let mut sums = [acc_x[l], acc_y[l], acc_rho[l]];
+                fluid_pair(
+                    &visc,
+                    &own,
+                    &b.lane(l),
+                    (g.rx[l], g.ry[l]),
+                    &g.lane(l),
+                    &art,
+                    diffusion.as_ref(),
+                )
+                .add_to(&mut sums);
+                [acc_x[l], acc_y[l], acc_rho[l]] = sums;
             }
         }
         *dvel = DVec2::new(acc_x.iter().sum(), acc_y.iter().sum()) + c.gravity;

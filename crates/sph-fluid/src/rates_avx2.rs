@@ -9,11 +9,11 @@
 //! and 20). Each half keeps its own partial sums, so lane `l` of the chunk
 //! sums exactly what lane `l` of the array loop sums, and the eight are
 //! added in the same order: the same bits (a test compares them). The
-//! terms are `pair_terms.rs`'s, as in the AVX-512 block.
+//! terms are `fluid_pair.rs`'s, as in the AVX-512 block.
 
-use crate::neighbour_lanes::{LANES, PairGeometry, lane_inputs};
+use crate::fluid_pair::{ArtificialTerm, PairGeometry, PairParticle, fluid_pair};
+use crate::neighbour_lanes::{LANES, lane_inputs};
 use crate::pair_data::{PairConstants, PairInput, PairInputs};
-use crate::pair_terms::{LaneParticle, pair_terms};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use sph_kernels::{F64x4, Kernel};
@@ -64,19 +64,20 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
     let PairInputs { packed, list, .. } = inputs;
     // SAFETY (both): the caller guarantees AVX2.
     let zero = unsafe { F64x4::broadcast(0.0) };
-    let n = if N > 0 { N } else { c.n.unsigned_abs() };
-    let inv_w_dx = unsafe { F64x4::broadcast(c.inv_w_dx) };
+    let art = ArtificialTerm {
+        on: ARTIFICIAL,
+        inv_w_dx: unsafe { F64x4::broadcast(c.inv_w_dx) },
+        n: if N > 0 { N } else { c.n.unsigned_abs() },
+    };
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
-        let own = LaneParticle::splat(zero, &packed[i]);
+        let own = PairParticle::splat(zero, &packed[i]);
         // Lanes 0–3 and 4–7 of the chunk.
         let (mut lo, mut hi) = ([zero; 3], [zero; 3]);
         for chunk in list.neighbours(i).chunks(LANES) {
             let [r0, r1, r2, r3, r4, r5, r6, r7] = lane_inputs(packed, chunk, i as u32);
             // SAFETY (both): the caller guarantees AVX2.
-            let t = unsafe {
-                half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r0, r1, r2, r3], inv_w_dx, n)
-            };
+            let t = unsafe { half(kernel, visc, &own, [r0, r1, r2, r3], &art) };
             add(&mut lo, t);
             // A last chunk of at most four neighbours has only padding in
             // its upper half: self-pairs, whose terms are ±0 and leave a
@@ -86,9 +87,7 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
             // counts no longer fill whole chunks of eight as they do on the
             // lattice at rest (docs/perf-log/2026-12.md, step 25).
             if chunk.len() > LANES / 2 {
-                let t = unsafe {
-                    half::<K, V, ARTIFICIAL>(kernel, visc, &own, [r4, r5, r6, r7], inv_w_dx, n)
-                };
+                let t = unsafe { half(kernel, visc, &own, [r4, r5, r6, r7], &art) };
                 add(&mut hi, t);
             }
         }
@@ -111,20 +110,19 @@ fn add(acc: &mut [F64x4; 3], t: [F64x4; 3]) {
     *acc = [acc[0] + t[0], acc[1] + t[1], acc[2] + t[2]];
 }
 
-/// [`pair_terms`] of particle `own` with four neighbours `rows`, a lane
+/// [`fluid_pair`] of particle `own` with four neighbours `rows`, a lane
 /// each.
 ///
 /// # Safety
 ///
 /// The CPU must have AVX2.
 #[inline(always)]
-unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
+unsafe fn half<K: Kernel, V: ViscousTerm>(
     kernel: &K,
     visc: &V,
-    own: &LaneParticle<F64x4>,
+    own: &PairParticle<F64x4>,
     rows: [&PairInput; 4],
-    inv_w_dx: F64x4,
-    n: u32,
+    art: &ArtificialTerm<F64x4>,
 ) -> [F64x4; 3] {
     // `PairInput` is `repr(C)` with eight `f64` in field order: position x
     // and y, velocity x and y, density, mass, `(p + p_b)/ρ²`, `R`.
@@ -141,7 +139,7 @@ unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
     let b = unsafe { rows_in_lanes(rows) };
     let (rx, ry) = (own.x - b.x, own.y - b.y);
     let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b.rho);
-    pair_terms(visc, own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n)
+    fluid_pair(visc, own, &b, (rx, ry), &g, art, None).terms()
 }
 
 /// Four [`PairInput`] rows, a field a register: lane `l` holds `rows[l]`.
@@ -151,7 +149,7 @@ unsafe fn half<K: Kernel, V: ViscousTerm, const ARTIFICIAL: bool>(
 ///
 /// The CPU must have AVX2, and each pointer must point at a `PairInput`.
 #[inline(always)]
-pub(crate) unsafe fn rows_in_lanes(rows: [*const f64; 4]) -> LaneParticle<F64x4> {
+pub(crate) unsafe fn rows_in_lanes(rows: [*const f64; 4]) -> PairParticle<F64x4> {
     // `PairInput` is `repr(C)` with eight `f64` in field order: position x
     // and y, velocity x and y, density, mass, `(p + p_b)/ρ²`, `R`.
     let [r0, r1, r2, r3] = rows;
@@ -163,7 +161,7 @@ pub(crate) unsafe fn rows_in_lanes(rows: [*const f64; 4]) -> LaneParticle<F64x4>
         unsafe { F64x4::transpose_pairs([r0.add(4), r1.add(4), r2.add(4), r3.add(4)]) };
     let (p_rho2, r_art) =
         unsafe { F64x4::transpose_pairs([r0.add(6), r1.add(6), r2.add(6), r3.add(6)]) };
-    LaneParticle {
+    PairParticle {
         x,
         y,
         vx,

@@ -4,15 +4,15 @@
 //!
 //! It is the lane loop of `rates.rs` with each field held in one [`F64x8`]
 //! instead of an array of eight `f64`. The terms are the same functions,
-//! generic over [`sph_kernels::Lane`] (`pair_terms.rs`), so every lane gets
+//! generic over [`sph_kernels::Lane`] (`fluid_pair.rs`), so every lane gets
 //! the bits of the array loop (a test compares them). Written with arrays, LLVM computed
 //! the separations two lanes at a time from the rows before the transpose
 //! and moved values through the stack between the loop's blocks
 //! (docs/perf-log/2026-12.md, step 17).
 
-use crate::neighbour_lanes::{LANES, NeighbourLanes, PairGeometry};
+use crate::fluid_pair::{ArtificialTerm, PairGeometry, PairParticle, fluid_pair};
+use crate::neighbour_lanes::{LANES, NeighbourLanes};
 use crate::pair_data::{PairConstants, PairInputs};
-use crate::pair_terms::{LaneParticle, pair_terms};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use sph_kernels::{F64x8, Kernel, Lane};
@@ -65,17 +65,20 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
     let PairInputs { packed, list, .. } = inputs;
     // SAFETY: the caller guarantees AVX-512F.
     let zero = unsafe { F64x8::broadcast(0.0) };
-    let n = if N > 0 { N } else { c.n.unsigned_abs() };
-    let inv_w_dx = zero.splat(c.inv_w_dx);
+    let art = ArtificialTerm {
+        on: ARTIFICIAL,
+        inv_w_dx: zero.splat(c.inv_w_dx),
+        n: if N > 0 { N } else { c.n.unsigned_abs() },
+    };
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
-        let own = LaneParticle::splat(zero, &packed[i]);
+        let own = PairParticle::splat(zero, &packed[i]);
         let (mut acc_x, mut acc_y, mut acc_rho) = (zero, zero, zero);
         for chunk in list.neighbours(i).chunks(LANES) {
             // SAFETY: the caller guarantees AVX-512F.
             let [x, y, vx, vy, rho, mass, p_rho2, r_art] =
                 unsafe { NeighbourLanes::transpose_avx512(packed, chunk, i as u32) };
-            let b = LaneParticle {
+            let b = PairParticle {
                 x,
                 y,
                 vx,
@@ -92,7 +95,7 @@ unsafe fn particles<K: Kernel, V: ViscousTerm, const N: u32, const ARTIFICIAL: b
                 |r| kernel.value_and_derivative_lanes(r),
                 |r2| visc.denominator_lanes(own.rho, b.rho, r2),
             );
-            let [tx, ty, t_rho] = pair_terms(visc, &own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n);
+            let [tx, ty, t_rho] = fluid_pair(visc, &own, &b, (rx, ry), &g, &art, None).terms();
             acc_x = acc_x + tx;
             acc_y = acc_y + ty;
             acc_rho = acc_rho + t_rho;
@@ -149,7 +152,11 @@ pub(crate) mod tests {
         packed: &[PairInput],
         cache: &NeighbourCache,
     ) -> (Vec<DVec2>, Vec<f64>) {
-        let n = c.n.unsigned_abs();
+        let art = ArtificialTerm {
+            on: c.artificial,
+            inv_w_dx: c.inv_w_dx,
+            n: c.n.unsigned_abs(),
+        };
         (0..packed.len())
             .map(|i| {
                 let a = &packed[i];
@@ -157,7 +164,7 @@ pub(crate) mod tests {
                 for chunk in cache.list().neighbours(i).chunks(LANES) {
                     for l in 0..LANES {
                         let b = &packed[chunk.get(l).map_or(i, |&j| j as usize)];
-                        let (a, b) = (LaneParticle::splat(0.0, a), LaneParticle::splat(0.0, b));
+                        let (a, b) = (PairParticle::splat(0.0, a), PairParticle::splat(0.0, b));
                         let (rx, ry) = (a.x - b.x, a.y - b.y);
                         let g = PairGeometry::new(
                             rx,
@@ -165,7 +172,7 @@ pub(crate) mod tests {
                             |r| kernel.value_and_derivative_lanes(r),
                             |r2| visc.denominator_lanes(a.rho, b.rho, r2),
                         );
-                        let t = pair_terms(visc, &a, &b, (rx, ry), &g, c.artificial, c.inv_w_dx, n);
+                        let t = fluid_pair(visc, &a, &b, (rx, ry), &g, &art, None).terms();
                         for q in 0..3 {
                             acc[q][l] += t[q];
                         }

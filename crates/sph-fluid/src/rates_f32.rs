@@ -11,15 +11,10 @@
 // Lane loops index several arrays by the lane number `l`, as in `rates.rs`.
 #![allow(clippy::needless_range_loop)]
 
-use crate::artificial_pressure::artificial_pressure_factor_lanes;
-use crate::continuity::continuity_pair_lanes;
-use crate::density_diffusion::{
-    density_diffusion_pair_lanes, hydrostatic_density_difference_lanes,
-};
+use crate::fluid_pair::{ArtificialTerm, DiffusionTerm, PairGeometry, PairParticle, fluid_pair};
 use crate::lanes_f32::{LANES, Lanes32};
-use crate::momentum::pressure_pair_lanes;
 use crate::pair_data::{FluidRates, PairInput32};
-use crate::viscosity::{ArtificialViscosity, LoShao, ViscousLanes, ViscousTerm};
+use crate::viscosity::{ArtificialViscosity, LoShao, ViscousTerm};
 use crate::{FluidSettings, Viscosity};
 use glam::{DVec2, Vec2};
 use multiversion::multiversion;
@@ -29,11 +24,6 @@ use rayon::prelude::*;
 use sph_kernels::{
     CubicSpline, GridBox, Kernel, KernelKind, NeighbourList, WendlandC2, shift_once,
 };
-
-/// Below this separation a pair counts as `r = 0` in the shared division
-/// `1/(r d)`: far below any particle spacing, and high enough that `1/(r d)`
-/// stays finite in `f32` for every denominator `d` above 1e-26.
-const R_FLOOR: f32 = 1e-12;
 
 /// Constants of one evaluation, shared by all pairs, in `f32`.
 #[derive(Debug, Clone, Copy)]
@@ -187,9 +177,23 @@ fn rates_of_block<
     drho: &mut [f64],
 ) {
     let Inputs { packed, list } = inputs;
+    let art = ArtificialTerm {
+        on: c.artificial,
+        inv_w_dx: c.inv_w_dx,
+        n: if N > 0 { N } else { c.n },
+    };
+    let diffusion = DELTA.then_some(DiffusionTerm {
+        delta_h_c0: c.delta_h_c0,
+        rho0: c.rho0,
+        tait_b: c.tait_b,
+        inv_gamma: c.inv_gamma,
+        gravity: (c.gravity32.x, c.gravity32.y),
+        eta2: c.eta2,
+    });
     for (k, (dvel, drho)) in dvel.iter_mut().zip(drho.iter_mut()).enumerate() {
         let i = first + k;
         let a = packed[i];
+        let own = PairParticle::from(&a);
         let mut acc_x = [0.0f32; LANES];
         let mut acc_y = [0.0f32; LANES];
         let mut acc_rho = [0.0f32; LANES];
@@ -214,57 +218,14 @@ fn rates_of_block<
                         r_ij.y = shift_once(r_ij.y, c.size.y);
                     }
                 }
-                let r2 = r_ij.length_squared();
-                let r = r2.sqrt();
-                // The terms are the generic ones (`pair_terms.rs`) at
-                // `T = f32`: the same formulas with their constants rounded.
-                let (w, dw) = kernel.value_and_derivative_lanes(r);
-                // One division for 1/r and 1/d, as in `LaneGeometry::new`.
-                let d = visc.denominator_lanes(a.rho, b.rho[l], r2);
-                let inv_rd = 1.0 / (r.max(R_FLOOR) * d);
-                let f = if r > 0.0 { dw * (inv_rd * d) } else { 0.0 };
-                let grad_w = r_ij * f;
-                let inv_d = inv_rd * r;
-                let artificial = if c.artificial {
-                    let n = if N > 0 { N } else { c.n };
-                    (a.r_art + b.r_art[l]) * artificial_pressure_factor_lanes(w, c.inv_w_dx, n)
-                } else {
-                    0.0
-                };
-                let u_ij = Vec2::new(a.vx - b.vx[l], a.vy - b.vy[l]);
-                let m_j = b.mass[l];
-                let (px, py) =
-                    pressure_pair_lanes(m_j, a.p_rho2, b.p_rho2[l], artificial, grad_w.x, grad_w.y);
-                let (visc_x, visc_y) = visc.pair_with_inverse_lanes(
-                    &ViscousLanes {
-                        m_j,
-                        rho_i: a.rho,
-                        rho_j: b.rho[l],
-                        r_ij: (r_ij.x, r_ij.y),
-                        u_ij: (u_ij.x, u_ij.y),
-                        grad_w: (grad_w.x, grad_w.y),
-                    },
-                    inv_d,
-                );
-                acc_x[l] += px + visc_x;
-                acc_y[l] += py + visc_y;
-                acc_rho[l] += continuity_pair_lanes(m_j, u_ij.x, u_ij.y, grad_w.x, grad_w.y);
-                if DELTA {
-                    let rho_h = hydrostatic_density_difference_lanes(
-                        c.rho0,
-                        c.tait_b,
-                        c.inv_gamma,
-                        -c.gravity32.dot(r_ij),
-                    );
-                    acc_rho[l] += density_diffusion_pair_lanes(
-                        c.delta_h_c0,
-                        b.rho[l] - a.rho - rho_h,
-                        (r_ij.x, r_ij.y),
-                        r2 + c.eta2,
-                        (grad_w.x, grad_w.y),
-                        m_j / b.rho[l],
-                    );
-                }
+                // The geometry and terms are the generic ones at `T = f32`:
+                // the same formulas with their constants rounded.
+                let r_ij = (r_ij.x, r_ij.y);
+                let g = PairGeometry::of_pair(r_ij.0, r_ij.1, &kernel, &visc, a.rho, b.rho[l]);
+                let mut sums = [acc_x[l], acc_y[l], acc_rho[l]];
+                fluid_pair(&visc, &own, &b.lane(l), r_ij, &g, &art, diffusion.as_ref())
+                    .add_to(&mut sums);
+                [acc_x[l], acc_y[l], acc_rho[l]] = sums;
             }
         }
         let sum = |v: [f32; LANES]| v.iter().map(|&x| f64::from(x)).sum::<f64>();

@@ -25,10 +25,10 @@
 //!
 //! [`PairLoop::EachPairOnce`]: crate::PairLoop::EachPairOnce
 
+use crate::fluid_pair::{ArtificialTerm, PairGeometry, PairParticle, fluid_pair};
 use crate::loop_plan::Blocks;
-use crate::neighbour_lanes::{PairGeometry, padded_indices};
+use crate::neighbour_lanes::padded_indices;
 use crate::pair_data::{FluidRates, PairConstants, PairInput, RateRow};
-use crate::pair_terms::{LaneParticle, pair_terms};
 use crate::viscosity::ViscousTerm;
 use glam::DVec2;
 use multiversion::multiversion;
@@ -173,22 +173,26 @@ fn portable_block<K: Kernel, V: ViscousTerm, const N: u32>(
     rates: Window<'_>,
 ) {
     let Window { first, rows } = rates;
-    let n = exponent::<N>(c);
+    let art = ArtificialTerm {
+        on: c.artificial,
+        inv_w_dx: c.inv_w_dx,
+        n: exponent::<N>(c),
+    };
     let last = packed.len() - 1;
     for i in range {
-        let own = LaneParticle::splat(0.0, &packed[i]);
+        let own = PairParticle::splat(0.0, &packed[i]);
         let mut acc = [[0.0; LANES]; 3];
         for chunk in list.upper(i).chunks(LANES) {
             let idx = padded_indices::<LANES>(chunk, i as u32);
             for (l, &j) in idx.iter().enumerate() {
                 let j = (j as usize).min(last);
-                let b = LaneParticle {
+                let b = PairParticle {
                     mass: 1.0,
-                    ..LaneParticle::splat(0.0, &packed[j])
+                    ..PairParticle::splat(0.0, &packed[j])
                 };
                 let (rx, ry) = (own.x - b.x, own.y - b.y);
                 let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b.rho);
-                let t = pair_terms(visc, &own, &b, (rx, ry), &g, c.artificial, c.inv_w_dx, n);
+                let t = fluid_pair(visc, &own, &b, (rx, ry), &g, &art, None).terms();
                 let m_j = packed[j].mass;
                 for q in 0..3 {
                     acc[q][l] += t[q] * m_j;
@@ -254,14 +258,17 @@ mod avx2 {
         rates: Window<'_>,
     ) {
         let Window { first, rows } = rates;
-        let n = exponent::<N>(c);
         let last = packed.len() - 1;
         // SAFETY (these three): the caller guarantees AVX2.
         let zero = unsafe { F64x4::broadcast(0.0) };
         let one = unsafe { F64x4::broadcast(1.0) };
-        let inv_w_dx = unsafe { F64x4::broadcast(c.inv_w_dx) };
+        let art = ArtificialTerm {
+            on: ARTIFICIAL,
+            inv_w_dx: unsafe { F64x4::broadcast(c.inv_w_dx) },
+            n: exponent::<N>(c),
+        };
         for i in range {
-            let own = LaneParticle::splat(zero, &packed[i]);
+            let own = PairParticle::splat(zero, &packed[i]);
             let neg_mass = -own.mass;
             let mut acc = [zero; 3];
             for chunk in list.upper(i).chunks(LANES) {
@@ -275,10 +282,10 @@ mod avx2 {
                 // guarantees AVX2. The terms are taken with a unit mass.
                 let b = unsafe { rows_in_lanes(inputs) };
                 let b_mass = b.mass;
-                let b = LaneParticle { mass: one, ..b };
+                let b = PairParticle { mass: one, ..b };
                 let (rx, ry) = (own.x - b.x, own.y - b.y);
                 let g = PairGeometry::of_pair(rx, ry, kernel, visc, own.rho, b.rho);
-                let t = pair_terms(visc, &own, &b, (rx, ry), &g, ARTIFICIAL, inv_w_dx, n);
+                let t = fluid_pair(visc, &own, &b, (rx, ry), &g, &art, None).terms();
                 acc = [
                     acc[0] + t[0] * b_mass,
                     acc[1] + t[1] * b_mass,

@@ -29,9 +29,9 @@ pub(crate) struct SolidChunk {
     pub(crate) forces: Vec<DVec2>,
     /// `(fluid index, acceleration, density rate)` triples.
     pub(crate) on_fluid: Vec<(u32, DVec2, f64)>,
-    /// One wall particle's fluid neighbours `(i, r_bi, |r_bi|, dW/dr)`,
+    /// One wall particle's fluid neighbours `(i, r_bi, |r_bi|, W, dW/dr)`,
     /// kept between the two passes of the `Pressure` law.
-    pub(crate) scratch: Vec<(u32, DVec2, f64, f64)>,
+    pub(crate) scratch: Vec<(u32, DVec2, f64, f64, f64)>,
     /// Eq. 17's inertial terms left until `a_i` is known
     /// ([`crate::force_law::Eq17Acceleration::Consistent`]).
     pub(crate) inertia: Vec<InertialShare>,

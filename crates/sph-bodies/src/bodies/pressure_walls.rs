@@ -1,7 +1,8 @@
 //! Walls that carry the fluid's pressure (Adami et al. 2012; not the
 //! paper's): the pressure each wall particle extrapolates from the water,
-//! its share of the fluid's Eq. 3 and Eq. 4, and its share of the Shepard
-//! filter's sums.
+//! its share of the fluid's Eq. 3 and Eq. 4 (the fluid pair sum's one
+//! assembly, [`fluid_pair`], with the wall particle as the neighbour), and
+//! its share of the Shepard filter's sums.
 
 use super::Bodies;
 use super::chunks::{SolidChunk, fluid_within};
@@ -11,10 +12,9 @@ use crate::solid_pair_terms::grad_w_ib_lanes;
 use crate::wall_pressure::PressureSums;
 use glam::DVec2;
 use rayon::prelude::*;
-use sph_fluid::continuity::continuity_pair;
+use sph_fluid::fluid_pair::{ArtificialTerm, PairGeometry, PairParticle, fluid_pair};
 use sph_fluid::kernels::Kernel;
-use sph_fluid::momentum::pressure_pair;
-use sph_fluid::viscosity::{ViscousPair, ViscousTerm};
+use sph_fluid::viscosity::ViscousTerm;
 use sph_fluid::{Stage, Tait};
 
 /// The pressure a `Pressure` wall particle at `x_b` extrapolates from its
@@ -72,6 +72,8 @@ impl Bodies {
         let s = stage.settings;
         let tait = Tait::new(s.rho0, s.c0, s.gamma);
         let p_bg = s.background_pressure;
+        // Walls take no artificial pressure and no δ-SPH term.
+        let no_artificial = ArtificialTerm::off(0.0);
         let sp = &self.particles;
         let accel = self.bodies[chunk.body].acceleration_field(stage.time);
         chunk.forces.clear();
@@ -95,35 +97,60 @@ impl Bodies {
                 (listed, k),
                 x_b,
                 body_force,
-                |i, r_bi, r, _, dw| {
-                    near.push((i as u32, r_bi, r, dw));
+                |i, r_bi, r, w, dw| {
+                    near.push((i as u32, r_bi, r, w, dw));
                 },
             );
             let rho_b = tait.density(p_b);
             // The wall particle stands for its area dx·dx/β of water at ρ_b.
             let m_b = rho_b * sp.mass[b] / s.rho0;
             let p_rho2_b = (p_b + p_bg) / (rho_b * rho_b);
+            // The wall particle as the fluid pair sum's neighbour `b`.
+            let wall = PairParticle {
+                x: x_b.x,
+                y: x_b.y,
+                vx: u_b.x,
+                vy: u_b.y,
+                rho: rho_b,
+                mass: m_b,
+                p_rho2: p_rho2_b,
+                r_art: 0.0,
+            };
             let mut force = DVec2::ZERO;
-            for &(i, r_bi, r, dw) in near.iter() {
+            for &(i, r_bi, r, w, dw) in near.iter() {
                 let i = i as usize;
                 let (m_i, rho_i) = (fluid.mass[i], fluid.rho[i]);
+                let water = PairParticle {
+                    x: fluid.pos[i].x,
+                    y: fluid.pos[i].y,
+                    vx: fluid.vel[i].x,
+                    vy: fluid.vel[i].y,
+                    rho: rho_i,
+                    mass: m_i,
+                    p_rho2: (stage.pressure[i] + p_bg) / (rho_i * rho_i),
+                    r_art: 0.0,
+                };
                 let grad_w = grad_w_ib(r_bi, r, dw);
-                let p_rho2_i = (stage.pressure[i] + p_bg) / (rho_i * rho_i);
-                let u_ib = fluid.vel[i] - u_b;
-                let a_i = pressure_pair(m_b, p_rho2_i, p_rho2_b, 0.0, grad_w)
-                    + visc.pair(&ViscousPair {
-                        m_j: m_b,
-                        rho_i,
-                        rho_j: rho_b,
-                        r_ij: -r_bi,
-                        r2: r * r,
-                        u_ij: u_ib,
-                        grad_w,
-                    });
+                let r2 = r * r;
+                let geometry = PairGeometry {
+                    r2,
+                    w,
+                    gx: grad_w.x,
+                    gy: grad_w.y,
+                    inv_d: 1.0 / visc.denominator(rho_i, rho_b, r2),
+                };
+                let rates = fluid_pair(
+                    &visc,
+                    &water,
+                    &wall,
+                    (-r_bi.x, -r_bi.y),
+                    &geometry,
+                    &no_artificial,
+                    None,
+                );
+                let a_i = DVec2::new(rates.ax, rates.ay);
                 force -= m_i * a_i;
-                chunk
-                    .on_fluid
-                    .push((i as u32, a_i, continuity_pair(m_b, u_ib, grad_w)));
+                chunk.on_fluid.push((i as u32, a_i, rates.continuity));
             }
             chunk.forces.push(force);
         }
