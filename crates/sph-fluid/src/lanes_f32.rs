@@ -1,44 +1,18 @@
 //! Neighbours of the single-precision pair loop taken eight at a time, one
 //! `f32` array per field: the gather of `rates_f32.rs`.
 
-use crate::fluid_pair::PairParticle;
-use crate::neighbour_lanes::lane_inputs;
+use crate::neighbour_lanes::{LaneArrays, lane_inputs};
 use crate::pair_data::PairInput32;
 
 /// Neighbours evaluated together: eight `f32` fill an AVX2 register, as
 /// eight `f64` fill an AVX-512 one.
 pub(crate) use crate::neighbour_lanes::LANES;
 
-/// Up to [`LANES`] neighbours' inputs, structure-of-arrays; lanes past the
-/// chunk's end hold particle `own` itself, a self-pair that adds nothing.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Lanes32 {
-    pub x: [f32; LANES],
-    pub y: [f32; LANES],
-    pub vx: [f32; LANES],
-    pub vy: [f32; LANES],
-    pub rho: [f32; LANES],
-    pub mass: [f32; LANES],
-    pub p_rho2: [f32; LANES],
-    pub r_art: [f32; LANES],
-}
+/// Up to [`LANES`] neighbours' inputs in `f32`; lanes past the chunk's
+/// end hold particle `own` itself, a self-pair that adds nothing.
+pub(crate) type Lanes32 = LaneArrays<f32>;
 
 impl Lanes32 {
-    /// Lane `l`'s neighbour.
-    #[inline(always)]
-    pub(crate) fn lane(&self, l: usize) -> PairParticle<f32> {
-        PairParticle {
-            x: self.x[l],
-            y: self.y[l],
-            vx: self.vx[l],
-            vy: self.vy[l],
-            rho: self.rho[l],
-            mass: self.mass[l],
-            p_rho2: self.p_rho2[l],
-            r_art: self.r_art[l],
-        }
-    }
-
     /// Gathers the neighbours `chunk` (at most [`LANES`] indices into
     /// `packed`) field by field, lane by lane.
     #[inline(always)]

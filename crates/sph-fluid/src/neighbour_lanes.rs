@@ -15,31 +15,32 @@ use sph_kernels::{GridBox, Kernel};
 /// an AVX-512 register or two AVX2 ones.
 pub const LANES: usize = 8;
 
-/// Up to [`LANES`] neighbours' pair inputs, structure-of-arrays.
-#[derive(Debug, Clone, Copy)]
-pub struct NeighbourLanes {
+/// Up to [`LANES`] neighbours' pair inputs, structure-of-arrays, in
+/// `f64` ([`NeighbourLanes`]) or `f32` (the single-precision loop's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneArrays<T> {
     /// Position x.
-    pub x: [f64; LANES],
+    pub x: [T; LANES],
     /// Position y.
-    pub y: [f64; LANES],
+    pub y: [T; LANES],
     /// Velocity x.
-    pub vx: [f64; LANES],
+    pub vx: [T; LANES],
     /// Velocity y.
-    pub vy: [f64; LANES],
+    pub vy: [T; LANES],
     /// Density.
-    pub rho: [f64; LANES],
+    pub rho: [T; LANES],
     /// Mass.
-    pub mass: [f64; LANES],
+    pub mass: [T; LANES],
     /// `(p + p_b)/ρ²`.
-    pub p_rho2: [f64; LANES],
+    pub p_rho2: [T; LANES],
     /// `R` of the artificial pressure.
-    pub r_art: [f64; LANES],
+    pub r_art: [T; LANES],
 }
 
-impl NeighbourLanes {
+impl<T: Copy> LaneArrays<T> {
     /// Lane `l`'s neighbour.
     #[inline(always)]
-    pub(crate) fn lane(&self, l: usize) -> PairParticle<f64> {
+    pub(crate) fn lane(&self, l: usize) -> PairParticle<T> {
         PairParticle {
             x: self.x[l],
             y: self.y[l],
@@ -51,7 +52,12 @@ impl NeighbourLanes {
             r_art: self.r_art[l],
         }
     }
+}
 
+/// The `f64` pair loop's neighbours, eight at a time.
+pub type NeighbourLanes = LaneArrays<f64>;
+
+impl NeighbourLanes {
     /// Gathers the neighbours `chunk` (at most [`LANES`] indices into
     /// `packed`). Lanes past the chunk's end hold particle `own` itself: a
     /// self-pair has `r = 0` and `u_ij = 0`, so it adds exactly nothing.
